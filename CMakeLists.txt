@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(millsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+# -ffp-contract=off keeps results bit-identical whatever the compiler fuses.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(CLI11 CONFIG QUIET)
+
+file(GLOB_RECURSE MILLSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+add_library(millsim_core STATIC ${MILLSIM_SOURCES})
+target_include_directories(millsim_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_compile_definitions(millsim_core PUBLIC MILLSIM_VERSION="${PROJECT_VERSION}"
+                           MILLSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(millsim_core PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ASSIMP PkgConfig::TOMLPP)
+# Bullet is public only for its defines (BT_USE_DOUBLE_PRECISION must agree everywhere).
+target_link_libraries(millsim_core PUBLIC PkgConfig::BULLET)
+target_include_directories(millsim_core PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(millsim_core PRIVATE ${HDF5_C_LIBRARIES})
+
+file(GLOB MILLSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)
+add_executable(millsim ${MILLSIM_APP_SOURCES})
+target_link_libraries(millsim PRIVATE millsim_core PkgConfig::TOMLPP)
+
+enable_testing()
+find_package(GTest REQUIRED)
+file(GLOB MILLSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+add_executable(millsim_tests ${MILLSIM_TEST_SOURCES})
+target_include_directories(millsim_tests PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(millsim_tests PRIVATE millsim_core GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES} PkgConfig::TOMLPP)
+target_compile_definitions(millsim_tests PRIVATE MILLSIM_BINARY="$<TARGET_FILE:millsim>")
+add_dependencies(millsim_tests millsim)
+include(GoogleTest)
+gtest_discover_tests(millsim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800)
