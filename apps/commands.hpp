@@ -1,0 +1,9 @@
+#pragma once
+// Each sub-command registers itself on the CLI11 app; main() only dispatches.
+#include <CLI/CLI.hpp>
+
+namespace millsim::apps {
+void add_run_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+void add_mill_mesh_command(CLI::App& app);
+}  // namespace millsim::apps
