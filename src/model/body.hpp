@@ -1,0 +1,30 @@
+#pragma once
+// Immutable description of one rigid body of the charge (or an instrumented body).
+#include <string>
+
+#include "core/types.hpp"
+
+namespace millsim {
+
+enum class Shape { Sphere, Cylinder };
+
+struct BodyModel {
+  std::string name;           // "" for anonymous charge bodies
+  Shape shape = Shape::Sphere;
+  double radius = 0;          // m
+  double length = 0;          // m, cylinders only; the axis is the body-frame y axis
+  double mass = 0;            // kg
+  Mat3 inertia = Mat3::Zero();  // kg m^2, body frame, as given (off-diagonal terms allowed)
+  // The integrator works in principal axes: inertia = R_bp * diag(principal) * R_bp^T,
+  // R_bp taking principal-frame vectors to body-frame vectors.
+  Vec3 principal = Vec3::Zero();
+  Mat3 R_bp = Mat3::Identity();
+  int material = 0;
+  bool instrumented = false;
+
+  double bounding_radius() const {
+    return shape == Shape::Sphere ? radius : std::sqrt(radius * radius + 0.25 * length * length);
+  }
+};
+
+}  // namespace millsim
