@@ -20,7 +20,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 CONFIG QUIET)
 
 file(GLOB_RECURSE MILLSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
-add_library(millsim_core STATIC ${MILLSIM_SOURCES})
+add_library(millsim_core OBJECT ${MILLSIM_SOURCES})
 target_include_directories(millsim_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(millsim_core PUBLIC MILLSIM_VERSION="${PROJECT_VERSION}"
                            MILLSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

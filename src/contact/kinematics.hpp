@@ -1,0 +1,42 @@
+#pragma once
+// The one record every contact sub-model reads (after LAMMPS GRANULAR's shared
+// contact geometry): computed once per contact from the current step's positions
+// and velocities, so no sub-model recomputes geometry or sees a one-step lag.
+#include "core/types.hpp"
+
+namespace millsim {
+
+struct ContactKinematics {
+  Vec3 n = Vec3::Zero();      // unit normal, pointing from body b to body a
+  double delta = 0;           // m, overlap (> 0 in contact)
+  Vec3 ra = Vec3::Zero();     // m, contact point minus centre of a
+  Vec3 rb = Vec3::Zero();     // m, contact point minus centre of b (or the mill axis foot)
+  Vec3 v_rel = Vec3::Zero();  // m/s, velocity of a's material point relative to b's
+  double vn = 0;              // m/s, v_rel . n (negative while approaching)
+  Vec3 vt = Vec3::Zero();     // m/s, tangential part of v_rel
+  Vec3 w_rel = Vec3::Zero();  // rad/s, omega_a - omega_b
+  double m_eff = 0;           // kg, m_a m_b / (m_a + m_b); m_a against the mill
+  double r_eff = 0;           // m, R_a R_b / (R_a + R_b); R_a against the mill
+  double i_eff = 0;           // kg m^2, rolling inertia [1/(I_a+m_a R_a^2) + 1/(I_b+m_b R_b^2)]^-1
+  double dt = 0;              // s
+};
+
+// Per-contact memory, carried from step to step while the bodies touch.
+struct ContactHistory {
+  Vec3 xi = Vec3::Zero();  // m, tangential spring elongation (lies in the tangent plane)
+  Vec3 mr = Vec3::Zero();  // N m, rolling spring moment on a (epsd model)
+};
+
+// What the sub-models produce. Forces and moments act on a; b receives -f at its
+// contact point and the moments mb_t, -m_roll (the torque model may break the pairing).
+struct ContactForces {
+  double fn = 0;             // N, normal force along n (positive pushes a away from b)
+  Vec3 ft = Vec3::Zero();    // N, tangential force on a
+  Vec3 ma_t = Vec3::Zero();  // N m, moment on a from the tangential force
+  Vec3 mb_t = Vec3::Zero();  // N m, moment on b from the tangential force
+  Vec3 m_roll = Vec3::Zero();  // N m, rolling-resistance moment on a
+  double e_n = 0, e_t = 0, e_r = 0;  // J, elastic energy held by the normal, tangential, rolling springs
+  bool sliding = false;
+};
+
+}  // namespace millsim

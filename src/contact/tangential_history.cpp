@@ -1,0 +1,45 @@
+// Incremental tangential spring with history plus dashpot, Coulomb-capped:
+//   xi <- xi rotated into the current tangent plane (length kept) + v_t dt
+//   f_t = -kt xi - c_t v_t,  c_t = 2 zeta_t sqrt(m_eff kt)
+//   |f_t| > mu |f_n|  ->  f_t = mu |f_n| f_t/|f_t|,  xi = -f_t/kt   (sliding)
+// Truncating xi on sliding keeps the stored spring at the cap, so the force
+// stays at mu|f_n| while the slip goes on and relaxes at once when it reverses.
+#include <cmath>
+
+#include "contact/registry.hpp"
+
+namespace millsim {
+namespace {
+
+class HistoryTangential final : public TangentialModel {
+ public:
+  void apply(const PairParams& p, const ContactKinematics& k, ContactHistory& h,
+             ContactForces& f) const override {
+    Vec3 xi = h.xi;
+    const double len = xi.norm();
+    if (len > 0) {
+      xi -= xi.dot(k.n) * k.n;
+      const double l2 = xi.norm();
+      xi = l2 > 0 ? Vec3(xi * (len / l2)) : Vec3::Zero();
+    }
+    xi += k.vt * k.dt;
+    const double ct = 2.0 * p.zeta_t * std::sqrt(k.m_eff * p.kt);
+    Vec3 ft = -p.kt * xi - ct * k.vt;
+    const double cap = p.mu * std::abs(f.fn);
+    const double mag = ft.norm();
+    f.sliding = mag > cap;
+    if (f.sliding) {
+      ft = mag > 0 ? Vec3(ft * (cap / mag)) : Vec3::Zero();
+      xi = p.kt > 0 ? Vec3(-ft / p.kt) : Vec3::Zero();
+    }
+    h.xi = xi;
+    f.ft = ft;
+    f.e_t = 0.5 * p.kt * xi.squaredNorm();
+  }
+};
+
+const bool registered = register_model<TangentialModel>(
+    "history", [](const ParamFn&) { return std::make_unique<HistoryTangential>(); });
+
+}  // namespace
+}  // namespace millsim
