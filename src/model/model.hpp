@@ -1,0 +1,58 @@
+#pragma once
+// MillModel: everything about a run that does not change while it runs
+// (geometry, bodies, materials, contact law, drive, time step, outputs).
+// Built once by compile_model(); every engine function takes it as const.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "contact/contact_law.hpp"
+#include "model/body.hpp"
+#include "model/drive.hpp"
+#include "model/interaction.hpp"
+#include "model/mesh_part.hpp"
+
+namespace millsim {
+
+enum class CollisionBackend { Spheres, Bullet };
+
+struct OutputModel {
+  double rate = 100;               // Hz, whole charge, mill and energy
+  double instrumented_rate = 1000; // Hz, instrumented bodies only
+};
+
+struct MillModel {
+  std::vector<BodyModel> bodies;   // charge first, then instrumented bodies
+  int charge_count = 0;            // bodies [0, charge_count) are the charge
+  std::vector<MeshPart> parts;
+  std::vector<std::string> materials;
+  std::vector<PairParams> pairs;   // materials.size()^2, symmetric
+  std::shared_ptr<const ContactLaw> law;
+  double merge_cos = 0.9962;       // cos(5 deg): contacts with one mesh part closer than this merge
+
+  Vec3 gravity{0, -9.81, 0};       // m/s^2
+  Vec3 pe_origin{0, 0, 0};         // m, E_p = -m g.(x - pe_origin); the lowest shell point in a mill
+  double mill_radius = 0;          // m, nominal inner radius (0 when there is no mill)
+  double mill_length = 0;          // m, along z from 0
+  DriveModel drive;
+
+  double dt = 0;                   // s
+  double contact_time = 0;         // s, t_c of the stiffest pair
+  double duration = 0;             // s, simulated after settling
+  double settle_time = 0;          // s, mill at rest before the drive starts
+  OutputModel output;
+  std::uint64_t seed = 1;
+  int threads = 1;
+  CollisionBackend backend = CollisionBackend::Spheres;
+
+  std::string scene_path;          // where the scene came from ("" if built in code)
+  std::string resolved_scene;      // TOML text with every default and override filled in
+
+  const PairParams& pair(int ma, int mb) const {
+    return pairs[static_cast<std::size_t>(ma) * materials.size() + mb];
+  }
+  int body_count() const { return static_cast<int>(bodies.size()); }
+};
+
+}  // namespace millsim
