@@ -1,5 +1,6 @@
 #pragma once
 // Immutable description of one rigid body of the charge (or an instrumented body).
+#include <cmath>
 #include <string>
 
 #include "core/types.hpp"
@@ -19,6 +20,7 @@ struct BodyModel {
   // R_bp taking principal-frame vectors to body-frame vectors.
   Vec3 principal = Vec3::Zero();
   Mat3 R_bp = Mat3::Identity();
+  double rolling_inertia = 0;  // kg m^2, mean principal moment + m R^2 (rolling resistance)
   int material = 0;
   bool instrumented = false;
 

@@ -1,0 +1,26 @@
+#pragma once
+// Collision detection behind one interface: the rest of the code sees RawContacts
+// and never a Bullet type. Two backends: Bullet's full pipeline (any shape), and
+// a sphere-only path (cell list for sphere pairs, Bullet's BVH for the mesh).
+#include <memory>
+#include <vector>
+
+#include "collision/raw_contact.hpp"
+#include "model/model.hpp"
+#include "model/state.hpp"
+
+namespace millsim {
+
+class CollisionDetector {
+ public:
+  virtual ~CollisionDetector() = default;
+  // Appends the touching points at the state's positions and mill angle, in an
+  // order that depends only on the state (determinism).
+  virtual void detect(const MillModel& m, const MillState& s, std::vector<RawContact>& out) = 0;
+};
+
+std::unique_ptr<CollisionDetector> make_bullet_detector(const MillModel& m);
+std::unique_ptr<CollisionDetector> make_sphere_detector(const MillModel& m);
+std::unique_ptr<CollisionDetector> make_detector(const MillModel& m);
+
+}  // namespace millsim

@@ -1,0 +1,18 @@
+#pragma once
+#include <vector>
+
+#include "collision/raw_contact.hpp"
+#include "model/state.hpp"
+
+namespace millsim {
+
+// One contact per touching pair (rule in docs/contact.md): the points of a
+// body pair all merge; the points of a body and a mesh part merge when their
+// normals are within the merge angle of the deepest one, so two triangles of
+// one face (or adjacent facets of the shell) act once, while a ball wedged
+// between a lifter face and the shell keeps two contacts.
+// Merged: depth = max, point and normal = depth-weighted means.
+// raw is sorted in place by (a, b).
+void merge_contacts(std::vector<RawContact>& raw, double merge_cos, std::vector<Contact>& out);
+
+}  // namespace millsim

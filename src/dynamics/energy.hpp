@@ -1,0 +1,12 @@
+#pragma once
+// Energies of the state (J), for the books and the output.
+#include "model/model.hpp"
+#include "model/state.hpp"
+
+namespace millsim {
+
+double kinetic_translational(const MillModel& m, const MillState& s);
+double kinetic_rotational(const MillModel& m, const MillState& s);
+double potential(const MillModel& m, const MillState& s);  // -m g.(x - pe_origin)
+
+}  // namespace millsim

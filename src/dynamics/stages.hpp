@@ -1,0 +1,12 @@
+#pragma once
+// The stages of one step, each in its own file, called in order by step().
+#include "dynamics/workspace.hpp"
+
+namespace millsim {
+
+void detect_contacts(const MillModel& m, MillState& s, Workspace& ws);        // contact_detection.cpp
+void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws); // contact_forces.cpp
+void integrate(const MillModel& m, MillState& s, Workspace& ws);              // integrator.cpp
+void account_energy(const MillModel& m, MillState& s, Workspace& ws);         // energy_books.cpp
+
+}  // namespace millsim

@@ -1,0 +1,12 @@
+#include "dynamics/workspace.hpp"
+
+namespace millsim {
+
+Workspace::Workspace(const MillModel& m) : detector(make_detector(m)) {
+  const std::size_t n = m.bodies.size();
+  next_history.resize(n);
+  f_n.assign(n, Vec3::Zero());
+  f_t = m_n = m_t = m_r = v_mid = w_mid = f_n;
+}
+
+}  // namespace millsim
