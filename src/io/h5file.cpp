@@ -80,7 +80,7 @@ struct Where {
   }
 
   [[noreturn]] void fail(const std::string& what) const {
-    std::string msg = "HDF5 file '" + file + "', " + object + ": " + what;
+    std::string msg = "HDF5 file '" + file + "'" + (object.empty() ? "" : ", " + object) + ": " + what;
     if (const std::string detail = take_hdf5_error(); !detail.empty()) msg += " (" + detail + ")";
     throw std::runtime_error(msg);
   }
@@ -194,7 +194,7 @@ std::vector<std::string> read_string_values(hid_t file_type, std::size_t count, 
   const bool space_padded = H5Tget_strpad(file_type) == H5T_STR_SPACEPAD;
   for (std::size_t i = 0; i < count; ++i) {
     const char* s = buffer.data() + i * width;
-    std::size_t len = strnlen(s, width);
+    std::size_t len = static_cast<std::size_t>(std::find(s, s + width, '\0') - s);
     if (space_padded)
       while (len > 0 && s[len - 1] == ' ') --len;
     values.emplace_back(s, len);
@@ -345,7 +345,7 @@ void H5Writer::Impl::put_attr(const std::string& object_path, const std::string&
 
 H5Writer::H5Writer(const std::string& path) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
-  const Where at(path, "'/'");
+  const Where at(path, "");
 
   // Pinning both bounds fixes every on-disk structure version; 1.8 format
   // rather than 1.10 because the 1.10 superblock records "open for writing",
@@ -510,7 +510,7 @@ void H5Writer::close() {
   }
   const herr_t rc = impl_->file.close();
   if (first_error) std::rethrow_exception(first_error);
-  if (rc < 0) Where(impl_->path, "'/'").fail("cannot close file");
+  if (rc < 0) Where(impl_->path, "").fail("cannot close file");
 }
 
 // ---------------------------------------------------------------------------
@@ -547,7 +547,7 @@ void H5Reader::Impl::read_scalar_attr(const std::string& object_path, const std:
 
 H5Reader::H5Reader(const std::string& path) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
-  const Where at(path, "'/'");
+  const Where at(path, "");
   impl_->file = at.id(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "cannot open file");
 }
 
@@ -633,7 +633,7 @@ std::int64_t H5Reader::attr_int(const std::string& object_path, const std::strin
 }
 
 std::vector<std::string> H5Reader::datasets() const {
-  const Where at(impl_->path, "'/'");
+  const Where at(impl_->path, "");
   std::vector<std::string> found;
   // Visiting links rather than objects (H5Ovisit) sidesteps the H5O_info_t
   // signature changes between 1.10 and 1.12; H5Lvisit visits each object once.
