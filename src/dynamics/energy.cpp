@@ -23,4 +23,10 @@ double potential(const MillModel& m, const MillState& s) {
   return e;
 }
 
+double balance_error(const MillModel& m, const MillState& s) {
+  const EnergyLedger& e = s.energy;
+  const double mech = kinetic_translational(m, s) + kinetic_rotational(m, s) + potential(m, s);
+  return e.work_in - (mech - e.kinetic0 - e.potential0 + e.elastic() - e.elastic0 + e.dissipated());
+}
+
 }  // namespace millsim

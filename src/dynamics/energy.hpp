@@ -9,4 +9,7 @@ double kinetic_translational(const MillModel& m, const MillState& s);
 double kinetic_rotational(const MillModel& m, const MillState& s);
 double potential(const MillModel& m, const MillState& s);  // -m g.(x - pe_origin)
 
+// work_in - (change of kinetic + potential + elastic since t = 0 + dissipated), J.
+double balance_error(const MillModel& m, const MillState& s);
+
 }  // namespace millsim

@@ -1,6 +1,7 @@
 #pragma once
 // Immutable description of one rigid body of the charge (or an instrumented body).
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "core/types.hpp"
@@ -23,6 +24,7 @@ struct BodyModel {
   double rolling_inertia = 0;  // kg m^2, mean principal moment + m R^2 (rolling resistance)
   int material = 0;
   bool instrumented = false;
+  std::optional<Vec3> start;  // m, given start position; otherwise placed
 
   double bounding_radius() const {
     return shape == Shape::Sphere ? radius : std::sqrt(radius * radius + 0.25 * length * length);

@@ -22,6 +22,11 @@ struct OutputModel {
   double instrumented_rate = 1000; // Hz, instrumented bodies only
 };
 
+struct PlacementModel {
+  bool random = false;       // lattice sites jittered and bodies randomly turned
+  double clearance = 0.05;   // m, kept free inside the shell radius (lifters)
+};
+
 struct MillModel {
   std::vector<BodyModel> bodies;   // charge first, then instrumented bodies
   int charge_count = 0;            // bodies [0, charge_count) are the charge
@@ -36,6 +41,7 @@ struct MillModel {
   double mill_radius = 0;          // m, nominal inner radius (0 when there is no mill)
   double mill_length = 0;          // m, along z from 0
   DriveModel drive;
+  PlacementModel placement;
 
   double dt = 0;                   // s
   double contact_time = 0;         // s, t_c of the stiffest pair

@@ -30,6 +30,7 @@ struct EnergyLedger {
   double work_in = 0;                        // drive work, integral of torque * omega
   double diss_n = 0, diss_t = 0, diss_r = 0; // dissipated by normal, tangential, rolling parts
   double elastic_n = 0, elastic_t = 0, elastic_r = 0;  // held in contact springs now
+  double kinetic0 = 0, potential0 = 0, elastic0 = 0;   // at t = 0, for the balance
   double dissipated() const { return diss_n + diss_t + diss_r; }
   double elastic() const { return elastic_n + elastic_t + elastic_r; }
 };

@@ -1,0 +1,99 @@
+// millsim run SCENE --out RUN.h5 [--duration S] [--seed N] [--set key=value ...]
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.hpp"
+#include "core/error.hpp"
+#include "dynamics/energy.hpp"
+#include "dynamics/initial_state.hpp"
+#include "io/run_writer.hpp"
+#include "progress.hpp"
+#include "scene/load_scene.hpp"
+
+namespace millsim::apps {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+struct RunArgs {
+  std::string scene, out;
+  double duration = -1;
+  std::int64_t seed = -1;
+  std::vector<std::string> sets;
+  bool quiet = false;
+};
+
+int run(const RunArgs& a) {
+  std::vector<std::string> overrides = a.sets;
+  if (a.duration >= 0) overrides.push_back("simulation.duration=" + std::to_string(a.duration));
+  if (a.seed >= 0) overrides.push_back("simulation.seed=" + std::to_string(a.seed));
+  const MillModel m = load_scene(a.scene, overrides);
+  const auto dir = std::filesystem::path(a.out).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir))
+    throw InputError("--out " + a.out + ": directory " + dir.string() + " does not exist");
+
+  MillState s = initial_state(m);
+  Workspace ws(m);
+  io::RunWriter writer(a.out, m);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  ProgressReporter bar("millsim run");
+  RunControl ctl;
+  ctl.stop = &g_stop;
+  if (!a.quiet) ctl.progress = [&](const Progress& p) { bar.update(p); };
+  const RunResult r = run_simulation(m, s, ws, &writer, ctl);
+  if (!a.quiet) bar.done();
+  if (r.interrupted) {
+    writer.abandon();
+    std::fprintf(stderr, "millsim run: interrupted at t = %.3f s; no output written\n", s.time);
+    return 130;
+  }
+  writer.finish(m, s, r);
+
+  const EnergyLedger& e = s.energy;
+  const double ek = kinetic_translational(m, s) + kinetic_rotational(m, s);
+  const double ep = potential(m, s);
+  double charge_mass = 0;
+  for (const auto& b : m.bodies) charge_mass += b.mass;
+  std::printf("millsim run: %s -> %s\n", a.scene.c_str(), a.out.c_str());
+  std::printf("  bodies          %d (%d charge), %zu mesh parts, collision %s\n", m.body_count(), m.charge_count,
+              m.parts.size(), m.backend == CollisionBackend::Spheres ? "spheres" : "bullet");
+  std::printf("  time step       %.4g s (t_c = %.4g s, t_c/dt = %.1f)\n", m.dt, m.contact_time, m.contact_time / m.dt);
+  std::printf("  steps           %lld (settling %.3g s, driven %.3g s at %.4g rad/s)\n",
+              static_cast<long long>(s.step), m.settle_time, m.duration, m.drive.omega);
+  if (m.duration > 0)
+    std::printf("  mean power      %.4g W (%.4g W/kg of charge)\n", e.work_in / m.duration,
+                e.work_in / m.duration / charge_mass);
+  std::printf("  energy at end   kinetic %.4g J, potential %.4g J, elastic %.4g J\n", ek, ep, e.elastic());
+  std::printf("  dissipated      %.4g J (normal %.4g, tangential %.4g, rolling %.4g)\n", e.dissipated(), e.diss_n,
+              e.diss_t, e.diss_r);
+  std::printf("  wall time       %.2f s, %.3g particle-steps/s, sim/wall %.3g\n", r.wall,
+              r.wall > 0 ? static_cast<double>(r.steps) * m.body_count() / r.wall : 0.0,
+              r.wall > 0 ? (m.settle_time + m.duration) / r.wall : 0.0);
+  const double err = balance_error(m, s);
+  std::printf("  energy balance  work_in - (dE + dissipated) = %.4g J (%.3g %% of work_in)\n", err,
+              e.work_in != 0 ? 100 * err / e.work_in : 0.0);
+  return 0;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand("run", "Run a scene and write the run to HDF5");
+  cmd->add_option("scene", args->scene, "Scene file (TOML), e.g. scenes/lab-3d.toml")->required();
+  cmd->add_option("--out,-o", args->out, "Output HDF5 file; written as OUT.tmp-PID and renamed when complete")
+      ->required();
+  cmd->add_option("--duration", args->duration, "Simulated time after settling [s] (simulation.duration)");
+  cmd->add_option("--seed", args->seed, "Random seed (simulation.seed)");
+  cmd->add_option("--set", args->sets, "Override any scene key: --set contact.alpha=0.5 (repeatable)");
+  cmd->add_flag("--quiet,-q", args->quiet, "No progress output");
+  cmd->callback([args] {
+    const int rc = run(*args);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace millsim::apps

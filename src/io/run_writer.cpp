@@ -1,0 +1,196 @@
+#include "io/run_writer.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "dynamics/energy.hpp"
+#include "io/h5file.hpp"
+
+namespace millsim::io {
+
+struct RunWriter::Impl {
+  H5Writer file;
+  std::size_t n;
+  Series *time, *pos, *quat, *vel, *omega;
+  Series *mill_angle, *mill_omega, *mill_torque, *mill_torque_now, *contacts;
+  Series *ek, *ekt, *ekr, *ep, *eel, *win, *dis, *dis_n, *dis_t, *dis_r;
+  struct Probe {
+    int body;
+    Series *time, *pos, *quat, *vel, *omega, *omega_body;
+  };
+  std::vector<Probe> probes;
+  std::vector<double> row;
+
+  Impl(const std::string& path, const MillModel& m) : file(path), n(m.bodies.size()) {
+    std::vector<std::string> names, shapes, materials;
+    std::vector<double> mass, inertia, radius, length, instrumented;
+    for (const auto& b : m.bodies) {
+      names.push_back(b.name.empty() ? "charge" : b.name);
+      shapes.push_back(b.shape == Shape::Sphere ? "sphere" : "cylinder");
+      materials.push_back(m.materials[b.material]);
+      mass.push_back(b.mass);
+      radius.push_back(b.radius);
+      length.push_back(b.length);
+      instrumented.push_back(b.instrumented ? 1 : 0);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) inertia.push_back(b.inertia(r, c));
+    }
+    file.write_strings("/bodies/name", names);
+    file.write_strings("/bodies/shape", shapes);
+    file.write_strings("/bodies/material", materials);
+    file.write("/bodies/mass", mass, {n});
+    file.write("/bodies/radius", radius, {n});
+    file.write("/bodies/length", length, {n});
+    file.write("/bodies/instrumented", instrumented, {n});
+    file.write("/bodies/inertia", inertia, {n, 3, 3});
+    std::vector<std::string> parts;
+    for (const auto& p : m.parts) parts.push_back(p.name);
+    if (!parts.empty()) file.write_strings("/mill/parts", parts);
+    file.write("/mill/radius", {m.mill_radius}, {});
+    file.write("/mill/length", {m.mill_length}, {});
+
+    file.set_attr("/", "program", std::string("millsim"));
+    file.set_attr("/", "version", std::string(MILLSIM_VERSION));
+    file.set_attr("/", "scene", m.resolved_scene);
+    file.set_attr("/", "scene_path", m.scene_path);
+    file.set_attr("/", "seed", static_cast<std::int64_t>(m.seed));
+    file.set_attr("/", "threads", static_cast<std::int64_t>(m.threads));
+    file.set_attr("/", "dt", m.dt);
+    file.set_attr("/", "contact_time", m.contact_time);
+    file.set_attr("/", "settle_time", m.settle_time);
+    file.set_attr("/", "output_rate", 1.0 / (output_stride(m) * m.dt));
+    file.set_attr("/", "instrumented_rate", 1.0 / (instrumented_stride(m) * m.dt));
+    file.set_attr("/", "gravity_y", m.gravity.y());
+    file.set_attr("/", "contact_law", m.law->names().normal + "/" + m.law->names().tangential + "/" +
+                                          m.law->names().torque + "/" + m.law->names().rolling);
+
+    time = &file.series("/time", {});
+    pos = &file.series("/bodies/position", {n, 3});
+    quat = &file.series("/bodies/orientation", {n, 4});
+    vel = &file.series("/bodies/velocity", {n, 3});
+    omega = &file.series("/bodies/angular_velocity", {n, 3});
+    mill_angle = &file.series("/mill/angle", {});
+    mill_omega = &file.series("/mill/omega", {});
+    mill_torque = &file.series("/mill/torque", {});
+    mill_torque_now = &file.series("/mill/torque_instant", {});
+    contacts = &file.series("/contacts/count", {});
+    ek = &file.series("/energy/kinetic", {});
+    ekt = &file.series("/energy/kinetic_translational", {});
+    ekr = &file.series("/energy/kinetic_rotational", {});
+    ep = &file.series("/energy/potential", {});
+    eel = &file.series("/energy/elastic", {});
+    win = &file.series("/energy/work_in", {});
+    dis = &file.series("/energy/dissipated", {});
+    dis_n = &file.series("/energy/dissipated_normal", {});
+    dis_t = &file.series("/energy/dissipated_tangential", {});
+    dis_r = &file.series("/energy/dissipated_rolling", {});
+    for (int i = m.charge_count; i < m.body_count(); ++i) {
+      const std::string g = "/instrumented/" + m.bodies[i].name;
+      file.set_attr(g, "body_index", static_cast<std::int64_t>(i));
+      probes.push_back(Probe{i, &file.series(g + "/time", {}), &file.series(g + "/position", {3}),
+                             &file.series(g + "/orientation", {4}), &file.series(g + "/velocity", {3}),
+                             &file.series(g + "/angular_velocity", {3}),
+                             &file.series(g + "/angular_velocity_body", {3})});
+    }
+  }
+};
+
+namespace {
+
+// Orientation of the body frame (the frame the inertia tensor is given in), w x y z.
+Quat body_orientation(const BodyModel& b, const Quat& q_principal) {
+  return (q_principal * Quat(b.R_bp).conjugate()).normalized();
+}
+
+void put(Series* s, double v) { s->append(&v); }
+
+}  // namespace
+
+RunWriter::RunWriter(const std::string& final_path, const MillModel& m)
+    : final_(final_path), tmp_(final_path + ".tmp-" + std::to_string(::getpid())) {
+  impl_ = std::make_unique<Impl>(tmp_, m);
+}
+
+RunWriter::~RunWriter() {
+  if (!done_) abandon();
+}
+
+void RunWriter::on_output(const MillModel& m, const MillState& s, double torque_mean) {
+  Impl& f = *impl_;
+  put(f.time, s.time);
+  auto& row = f.row;
+  auto vecs = [&](Series* ser, const std::vector<Vec3>& v) {
+    row.resize(3 * f.n);
+    for (std::size_t i = 0; i < f.n; ++i)
+      for (int k = 0; k < 3; ++k) row[3 * i + k] = v[i][k];
+    ser->append(row.data());
+  };
+  vecs(f.pos, s.x);
+  vecs(f.vel, s.v);
+  vecs(f.omega, s.w);
+  row.resize(4 * f.n);
+  for (std::size_t i = 0; i < f.n; ++i) {
+    const Quat q = body_orientation(m.bodies[i], s.q[i]);
+    row[4 * i] = q.w();
+    row[4 * i + 1] = q.x();
+    row[4 * i + 2] = q.y();
+    row[4 * i + 3] = q.z();
+  }
+  f.quat->append(row.data());
+  put(f.mill_angle, s.mill_angle);
+  put(f.mill_omega, s.mill_omega);
+  put(f.mill_torque, torque_mean);
+  put(f.mill_torque_now, s.mill_torque);
+  put(f.contacts, static_cast<double>(s.contacts.size()));
+  const double kt = kinetic_translational(m, s), kr = kinetic_rotational(m, s);
+  put(f.ek, kt + kr);
+  put(f.ekt, kt);
+  put(f.ekr, kr);
+  put(f.ep, potential(m, s));
+  put(f.eel, s.energy.elastic());
+  put(f.win, s.energy.work_in);
+  put(f.dis, s.energy.dissipated());
+  put(f.dis_n, s.energy.diss_n);
+  put(f.dis_t, s.energy.diss_t);
+  put(f.dis_r, s.energy.diss_r);
+}
+
+void RunWriter::on_instrumented(const MillModel& m, const MillState& s) {
+  for (auto& p : impl_->probes) {
+    const int i = p.body;
+    put(p.time, s.time);
+    p.pos->append(s.x[i].data());
+    p.vel->append(s.v[i].data());
+    p.omega->append(s.w[i].data());
+    const Quat q = body_orientation(m.bodies[i], s.q[i]);
+    const double wxyz[4] = {q.w(), q.x(), q.y(), q.z()};
+    p.quat->append(wxyz);
+    const Vec3 wb = q.conjugate() * s.w[i];  // what a body-fixed gyro measures
+    p.omega_body->append(wb.data());
+  }
+}
+
+void RunWriter::finish(const MillModel& m, const MillState& s, const RunResult& r) {
+  impl_->file.set_attr("/", "steps", static_cast<std::int64_t>(s.step));
+  impl_->file.set_attr("/energy", "balance_error", balance_error(m, s));
+  impl_->file.set_attr("/", "complete", std::int64_t{1});
+  (void)r;
+  impl_->file.close();
+  std::filesystem::rename(tmp_, final_);
+  done_ = true;
+}
+
+void RunWriter::abandon() {
+  try {
+    impl_->file.close();
+  } catch (...) {
+  }
+  std::error_code ec;
+  std::filesystem::remove(tmp_, ec);
+  done_ = true;
+}
+
+}  // namespace millsim::io

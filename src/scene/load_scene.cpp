@@ -1,0 +1,269 @@
+#include "scene/load_scene.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "contact/contact_law.hpp"
+#include "contact/registry.hpp"
+#include "core/error.hpp"
+#include "geometry/mesh_loader.hpp"
+#include "model/compile_model.hpp"
+#include "scene/table_reader.hpp"
+
+namespace millsim {
+namespace {
+
+struct Materials {
+  std::vector<std::string> names;
+  int index(const std::string& n) {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == n) return static_cast<int>(i);
+    names.push_back(n);
+    return static_cast<int>(names.size()) - 1;
+  }
+};
+
+Shape read_shape(const TableReader& t) {
+  const std::string s = t.string("shape", "sphere");
+  if (s == "sphere") return Shape::Sphere;
+  if (s == "cylinder") return Shape::Cylinder;
+  t.fail("shape", "must be \"sphere\" or \"cylinder\" (got \"" + s + "\")");
+}
+
+BodyModel read_body(const TableReader& t, Materials& mats) {
+  BodyModel b;
+  b.shape = read_shape(t);
+  b.radius = 0.5 * t.positive("diameter");
+  if (b.shape == Shape::Cylinder) b.length = t.positive("length");
+  b.mass = t.positive("mass");
+  b.inertia = t.has("inertia") ? t.mat3("inertia") : solid_inertia(b.shape, b.mass, b.radius, b.length);
+  b.material = mats.index(t.string("material"));
+  return b;
+}
+
+// Rotates a mesh given with its mill axis along x or y so that the axis is z.
+void to_mill_frame(TriangleMesh& mesh, const std::string& axis, const Vec3& offset, double scale) {
+  Mat3 R = Mat3::Identity();
+  if (axis == "x") R << 0, 1, 0, 0, 0, 1, 1, 0, 0;  // x -> z, y -> x, z -> y
+  if (axis == "y") R << 0, 0, 1, 1, 0, 0, 0, 1, 0;  // y -> z, z -> x, x -> y
+  for (auto& v : mesh.vertices) v = R * (v - offset * scale);
+}
+
+MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::path& base) {
+  MillModel m;
+  Materials mats;
+  TableReader top(&root, "", &ctx);
+
+  const TableReader sim = top.table("simulation");
+  m.duration = sim.number("duration", 10.0);
+  if (m.duration < 0) sim.fail("duration", "must be >= 0");
+  m.settle_time = sim.number("settle_time", 1.0);
+  if (m.settle_time < 0) sim.fail("settle_time", "must be >= 0");
+  StepChoice step;
+  step.dt = sim.number("dt", 0.0);
+  if (step.dt < 0) sim.fail("dt", "must be >= 0 (0 chooses dt_fraction * t_c)");
+  step.dt_fraction = sim.in_range("dt_fraction", 1e-4, 0.1, 0.02);
+  const std::int64_t seed = sim.integer("seed", 1);
+  if (seed < 0) sim.fail("seed", "must be >= 0");
+  m.seed = static_cast<std::uint64_t>(seed);
+  m.threads = static_cast<int>(sim.integer("threads", 1));
+  if (m.threads != 1) sim.fail("threads", "only 1 is supported in this version");
+  m.gravity = sim.vec3("gravity", Vec3(0, -9.81, 0));
+  const std::string backend = sim.string("collision", "auto");
+  if (backend != "auto" && backend != "bullet" && backend != "spheres")
+    sim.fail("collision", "must be \"auto\", \"bullet\" or \"spheres\"");
+
+  const TableReader out = top.table("output");
+  m.output.rate = out.positive("rate", 100.0);
+  m.output.instrumented_rate = out.positive("instrumented_rate", 1000.0);
+
+  const TableReader mill = top.table("mill");
+  m.mill_radius = mill.number("radius", 0.0);
+  m.mill_length = mill.number("length", 0.0);
+  if (m.mill_radius < 0) mill.fail("radius", "must be >= 0");
+  if (m.mill_length < 0) mill.fail("length", "must be >= 0");
+  m.placement.clearance = mill.number("clearance", 0.05);
+  const std::string axis = mill.string("axis", "z");
+  if (axis != "x" && axis != "y" && axis != "z") mill.fail("axis", "must be \"x\", \"y\" or \"z\"");
+  const double scale = mill.positive("scale", 1.0);
+  const Vec3 offset = mill.vec3("offset", Vec3::Zero());
+  const Vec3 interior(0, 0, 0.5 * m.mill_length);
+  for (const TableReader& p : mill.tables("parts")) {
+    MeshPart part;
+    part.name = p.string("name");
+    const std::string file = p.string("mesh");
+    const std::filesystem::path full = std::filesystem::path(file).is_absolute() ? std::filesystem::path(file) : base / file;
+    const std::string what = ctx.source + ": " + p.path("mesh");
+    part.mesh = load_mesh(full.string(), scale, what);
+    to_mill_frame(part.mesh, axis, offset, scale);
+    if (m.mill_radius > 0) validate_inward(part.mesh, interior, what);
+    part.material = mats.index(p.string("material"));
+    m.parts.push_back(std::move(part));
+  }
+  m.pe_origin = Vec3(0, -m.mill_radius, 0);  // the lowest point of the shell
+
+  const TableReader drive = top.table("drive");
+  const bool has_pct = drive.has("speed_percent_critical"), has_omega = drive.has("omega");
+  if (has_pct && has_omega) drive.fail("omega", "give either speed_percent_critical or omega, not both");
+  if (has_omega) {
+    m.drive.omega = drive.number("omega");
+  } else {
+    const double pct = drive.number("speed_percent_critical", 0.0);
+    if (pct != 0 && !(m.mill_radius > 0)) drive.fail("speed_percent_critical", "needs mill.radius");
+    // N_c = sqrt(g/R) rad/s (thesis Eq. 1.6/1.7, Davis).
+    m.drive.omega = pct == 0 ? 0.0 : pct / 100.0 * std::sqrt(m.gravity.norm() / m.mill_radius);
+  }
+  m.drive.ramp_time = drive.number("ramp_time", 1.0);
+  if (m.drive.ramp_time < 0) drive.fail("ramp_time", "must be >= 0");
+
+  const TableReader contact = top.table("contact");
+  ContactLawNames names;
+  names.normal = contact.string("normal", names.normal);
+  names.tangential = contact.string("tangential", names.tangential);
+  names.torque = contact.string("torque", names.torque);
+  names.rolling = contact.string("rolling", names.rolling);
+  const double merge_deg = contact.in_range("merge_angle_deg", 0.0, 45.0, 5.0);
+  m.merge_cos = std::cos(merge_deg * M_PI / 180);
+  const ParamFn param = [&contact](const std::string& key, double fallback) { return contact.number(key, fallback); };
+  try {
+    m.law = std::make_shared<ContactLaw>(names, param);
+    // Every registered model reads (and so checks and resolves) its parameters,
+    // so that a sweep can set contact.alpha while the scene still says "standard".
+    for (const auto& n : model_names<NormalModel>()) make_model<NormalModel>(n, param);
+    for (const auto& n : model_names<TangentialModel>()) make_model<TangentialModel>(n, param);
+    for (const auto& n : model_names<TorqueModel>()) make_model<TorqueModel>(n, param);
+    for (const auto& n : model_names<RollingModel>()) make_model<RollingModel>(n, param);
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    const auto colon = msg.find(':');
+    ctx.fail(msg.substr(0, colon), msg.substr(colon + 2));
+  }
+
+  const TableReader charge = top.table("charge");
+  if (charge.has("shape") || charge.has("count") || charge.has("fill_fraction")) {
+    BodyModel b = read_body(charge, mats);
+    const bool has_count = charge.has("count"), has_fill = charge.has("fill_fraction");
+    if (has_count == has_fill) charge.fail("count", "give exactly one of count and fill_fraction");
+    int count = 0;
+    if (has_count) {
+      const std::int64_t c = charge.integer("count");
+      if (c < 0) charge.fail("count", "must be >= 0");
+      count = static_cast<int>(c);
+    } else {
+      const double J = charge.in_range("fill_fraction", 0.0, 0.6, 0.3);
+      const double packing = charge.in_range("packing", 0.1, 0.74, 0.6);
+      if (!(m.mill_radius > 0 && m.mill_length > 0)) charge.fail("fill_fraction", "needs mill.radius and mill.length");
+      const double vbody = b.shape == Shape::Sphere ? 4.0 / 3.0 * M_PI * std::pow(b.radius, 3)
+                                                    : M_PI * b.radius * b.radius * b.length;
+      count = static_cast<int>(std::lround(J * M_PI * m.mill_radius * m.mill_radius * m.mill_length * packing / vbody));
+    }
+    const std::string placement = charge.string("placement", "lattice");
+    if (placement != "lattice" && placement != "random") charge.fail("placement", "must be \"lattice\" or \"random\"");
+    m.placement.random = placement == "random";
+    m.bodies.assign(count, b);
+    m.charge_count = count;
+  }
+  for (const TableReader& t : top.tables("instrumented")) {
+    BodyModel b = read_body(t, mats);
+    b.name = t.string("name");
+    b.instrumented = true;
+    if (t.has("position")) b.start = t.vec3("position");
+    m.bodies.push_back(b);
+  }
+  if (m.bodies.empty()) top.fail("charge", "the scene has no bodies (charge.count or [[instrumented]])");
+
+  // Pair parameters: every pair of materials that can touch must be given.
+  m.materials = mats.names;
+  const std::size_t nm = m.materials.size();
+  m.pairs.assign(nm * nm, PairParams{});
+  std::vector<bool> given(nm * nm, false);
+  for (const TableReader& t : top.tables("interactions")) {
+    const auto pair = t.strings("materials");
+    if (pair.size() != 2) t.fail("materials", "must name two materials");
+    PairParams p;
+    p.kn = t.positive("kn");
+    p.kt = t.positive("kt");
+    p.zeta_n = t.in_range("damping_n", 0.0, 0.99);
+    p.zeta_t = t.in_range("damping_t", 0.0, 0.99, p.zeta_n);
+    p.mu = t.in_range("friction", 0.0, 10.0);
+    p.mu_r = t.in_range("rolling_friction", 0.0, 1.0, 0.0);
+    p.k_r = t.number("rolling_stiffness", 0.0);
+    if (p.k_r < 0) t.fail("rolling_stiffness", "must be >= 0 (0: 2.25 kn mu_r^2 R_eff^2)");
+    p.zeta_r = t.in_range("rolling_damping", 0.0, 0.99, 0.3);
+    int ia = -1, ib = -1;
+    for (std::size_t k = 0; k < nm; ++k) {
+      if (m.materials[k] == pair[0]) ia = static_cast<int>(k);
+      if (m.materials[k] == pair[1]) ib = static_cast<int>(k);
+    }
+    if (ia < 0 || ib < 0) continue;  // a material this scene does not use
+    m.pairs[ia * nm + ib] = m.pairs[ib * nm + ia] = p;
+    given[ia * nm + ib] = given[ib * nm + ia] = true;
+  }
+  auto require = [&](int a, int b) {
+    if (!given[a * nm + b])
+      top.fail("interactions", "no entry for the pair " + m.materials[a] + "-" + m.materials[b]);
+  };
+  std::vector<int> per_material(nm, 0);
+  for (const auto& b : m.bodies) ++per_material[b.material];
+  for (std::size_t a = 0; a < nm; ++a) {
+    if (per_material[a] == 0) continue;
+    for (std::size_t b = a; b < nm; ++b)
+      if (per_material[b] > 0 && (a != b || per_material[a] > 1)) require(static_cast<int>(a), static_cast<int>(b));
+    for (const auto& part : m.parts) require(static_cast<int>(a), part.material);
+  }
+
+  bool all_spheres = true;
+  for (const auto& b : m.bodies) all_spheres &= b.shape == Shape::Sphere;
+  if (backend == "spheres" && !all_spheres) sim.fail("collision", "\"spheres\" needs a charge of spheres only");
+  m.backend = (backend == "bullet" || !all_spheres) ? CollisionBackend::Bullet : CollisionBackend::Spheres;
+
+  reject_unknown_keys(root, ctx);
+  try {
+    compile_model(m, step);
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    const auto colon = msg.find(':');
+    ctx.fail(msg.substr(0, colon), msg.substr(colon + 2));
+  }
+  return m;
+}
+
+}  // namespace
+
+MillModel load_scene_text(const std::string& text, const std::string& source_name, const std::string& base_dir,
+                          const std::vector<std::string>& overrides) {
+  SceneContext ctx;
+  ctx.source = source_name;
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream o;
+    o << source_name << ":" << e.source().begin.line << ": " << e.description();
+    throw InputError(o.str());
+  }
+  for (const auto& o : overrides) apply_override(root, o, ctx);
+  MillModel m = build(root, ctx, base_dir);
+  std::ostringstream resolved;
+  resolved << root;
+  m.resolved_scene = resolved.str();
+  m.scene_path = source_name;
+  return m;
+}
+
+MillModel load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the scene file");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  const auto base = std::filesystem::path(path).parent_path();
+  return load_scene_text(buf.str(), path, base.string(), overrides);
+}
+
+}  // namespace millsim

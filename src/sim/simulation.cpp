@@ -1,0 +1,77 @@
+#include "sim/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "dynamics/energy.hpp"
+#include "dynamics/step.hpp"
+
+namespace millsim {
+
+std::int64_t output_stride(const MillModel& m) {
+  return std::max<std::int64_t>(1, std::llround(1.0 / (m.output.rate * m.dt)));
+}
+std::int64_t instrumented_stride(const MillModel& m) {
+  return std::max<std::int64_t>(1, std::llround(1.0 / (m.output.instrumented_rate * m.dt)));
+}
+
+RunResult run_simulation(const MillModel& m, MillState& s, Workspace& ws, RunObserver* obs, const RunControl& ctl) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  auto last_report = t0;
+  const std::int64_t settle_steps = std::llround(m.settle_time / m.dt);
+  const std::int64_t drive_steps = std::llround(m.duration / m.dt);
+  const std::int64_t stride = output_stride(m), istride = instrumented_stride(m);
+  const std::int64_t end = settle_steps + drive_steps;
+  RunResult r;
+  r.workspace = &ws;
+  double torque_sum = 0;
+  std::int64_t torque_n = 0;
+
+  auto at_drive_start = [&] {
+    // The books open when the drive starts; springs keep what settling left in them.
+    EnergyLedger& e = s.energy;
+    e.work_in = e.diss_n = e.diss_t = e.diss_r = 0;
+    e.kinetic0 = kinetic_translational(m, s) + kinetic_rotational(m, s);
+    e.potential0 = potential(m, s);
+    e.elastic0 = e.elastic();
+    if (obs) {
+      obs->on_output(m, s, s.mill_torque);
+      if (m.charge_count < m.body_count()) obs->on_instrumented(m, s);
+    }
+  };
+  if (s.step == settle_steps) at_drive_start();
+  while (s.step < end) {
+    if (ctl.stop && ctl.stop->load()) {
+      r.interrupted = true;
+      break;
+    }
+    if (ctl.progress && (r.steps & 63) == 0) {
+      const auto now = Clock::now();
+      if (std::chrono::duration<double>(now - last_report).count() >= 0.5) {
+        last_report = now;
+        ctl.progress(Progress{s.time, m.duration, std::chrono::duration<double>(now - t0).count()});
+      }
+    }
+    step(m, s, ws);
+    ++r.steps;
+    const std::int64_t k = s.step - settle_steps;  // steps since the drive started
+    if (k == 0) {
+      at_drive_start();
+      continue;
+    }
+    if (k < 0) continue;
+    torque_sum += s.mill_torque;
+    ++torque_n;
+    if (obs && k % stride == 0) {
+      obs->on_output(m, s, torque_sum / torque_n);
+      torque_sum = 0;
+      torque_n = 0;
+    }
+    if (obs && k % istride == 0 && m.charge_count < m.body_count()) obs->on_instrumented(m, s);
+  }
+  r.wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace millsim
