@@ -1,6 +1,7 @@
 #include "geometry/lifter_mill.hpp"
 
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
 #include <sstream>
 
@@ -29,17 +30,24 @@ Vec3 on_circle(double radius, double theta, double z) {
   return {radius * std::cos(theta), radius * std::sin(theta), z};
 }
 
-// Extrudes the cross-section edge a -> b (both at z = 0) to z = length. Every
-// wall below is traced so the mill interior lies to the RIGHT of a -> b seen
-// from +z; with this triangle order the right-hand-rule normal is then
-// (b - a) turned clockwise, i.e. into the mill. One rule for shell and
-// lifters keeps the winding argument in a single place.
-void extrude_edge(TriangleMesh& m, const Vec3& a, const Vec3& b, double length) {
+// Extrudes the cross-section polyline path[0] -> path[1] -> ... (all at
+// z = 0) to z = length, sharing vertices between consecutive faces. Every
+// wall below is traced so the mill interior lies to the RIGHT of the path
+// seen from +z; with this triangle order each face's right-hand-rule normal
+// is its edge direction turned clockwise, i.e. into the mill. One rule for
+// shell and lifters keeps the winding argument in a single place.
+void extrude_path(TriangleMesh& m, std::initializer_list<Vec3> path, double length) {
   const Vec3 dz(0, 0, length);
-  const int i = static_cast<int>(m.vertices.size());
-  m.vertices.insert(m.vertices.end(), {a, b, a + dz, b + dz});
-  m.triangles.push_back({i, i + 1, i + 3});
-  m.triangles.push_back({i, i + 3, i + 2});
+  const int first = static_cast<int>(m.vertices.size());
+  for (const Vec3& p : path) {
+    m.vertices.push_back(p);
+    m.vertices.push_back(p + dz);
+  }
+  for (int e = 0; e + 1 < static_cast<int>(path.size()); ++e) {
+    const int a0 = first + 2 * e, a1 = a0 + 1, b0 = a0 + 2, b1 = a0 + 3;
+    m.triangles.push_back({a0, b0, b1});
+    m.triangles.push_back({a0, b1, a1});
+  }
 }
 
 // Shell vertices are shared between neighbouring facets so the cylinder is
@@ -53,7 +61,7 @@ void add_cylinder(TriangleMesh& m, double radius, double length, int segments) {
   for (int i = 0; i < segments; ++i) {
     const int j = (i + 1) % segments;
     const int a0 = 2 * i, a1 = 2 * i + 1, b0 = 2 * j, b1 = 2 * j + 1;
-    // Going from angle j back to angle i keeps the axis on the right (see extrude_edge).
+    // Going from angle j back to angle i keeps the axis on the right (see extrude_path).
     m.triangles.push_back({b0, a0, a1});
     m.triangles.push_back({b0, a1, b1});
   }
@@ -149,8 +157,7 @@ MillParts make_lifter_mill(const LifterMillParams& p) {
     // keeps the charge on the right, so both faces face it. The shell facets
     // under the lifter stay: they are hidden, and keeping them keeps the
     // cylinder a simple, uniform band.
-    extrude_edge(parts.shell, s.lead_foot, s.apex, p.length);
-    extrude_edge(parts.shell, s.apex, s.trail_foot, p.length);
+    extrude_path(parts.shell, {s.lead_foot, s.apex, s.trail_foot}, p.length);
   }
   parts.back = make_disk(p.inner_radius, 0, p.segments, true);
   parts.front = make_disk(p.inner_radius, p.length, p.segments, false);
