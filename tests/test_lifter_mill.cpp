@@ -75,8 +75,9 @@ TEST(LifterMill, TriangleCounts) {
   const LifterMillParams p;
   const MillParts m = make_lifter_mill(p);
   EXPECT_EQ(m.shell.triangles.size(), 2u * 360 + 4u * 12);
-  EXPECT_EQ(m.back.triangles.size(), 360u);
-  EXPECT_EQ(m.front.triangles.size(), 360u);
+  // End walls: a 16 x 16 grid plate covering the 1.524 m disk.
+  EXPECT_EQ(m.back.triangles.size(), 2u * 16 * 16);
+  EXPECT_EQ(m.front.triangles.size(), 2u * 16 * 16);
 }
 
 TEST(LifterMill, ShellVerticesLieOnTheRadiusAndSpanTheLength) {
@@ -88,9 +89,16 @@ TEST(LifterMill, ShellVerticesLieOnTheRadiusAndSpanTheLength) {
     EXPECT_NEAR(polar_radius(v), p.inner_radius, 1e-12);
     EXPECT_TRUE(v.z() == 0 || v.z() == p.length) << v.z();
   }
-  for (const TriangleMesh* wall : {&m.back, &m.front})
-    for (std::size_t i = 1; i < wall->vertices.size(); ++i)
-      EXPECT_NEAR(polar_radius(wall->vertices[i]), p.inner_radius, 1e-12);
+  // The plates cover the whole disk of the shell.
+  for (const TriangleMesh* wall : {&m.back, &m.front}) {
+    double lo = 0, hi = 0;
+    for (const Vec3& v : wall->vertices) {
+      lo = std::min(lo, std::min(v.x(), v.y()));
+      hi = std::max(hi, std::max(v.x(), v.y()));
+    }
+    EXPECT_LE(lo, -p.inner_radius);
+    EXPECT_GE(hi, p.inner_radius);
+  }
 }
 
 TEST(LifterMill, ShellFacetAreaIsTheChordPolygonTimesLength) {
@@ -327,8 +335,8 @@ TEST_F(MeshFiles, MillMeshCommandWritesThreeParts) {
                           (dir / "log").string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_EQ(load_mesh(out + "/shell.stl", 1, "t").triangles.size(), 2u * 24 + 4u * 4);
-  EXPECT_EQ(load_mesh(out + "/back.stl", 1, "t").triangles.size(), 24u);
-  EXPECT_EQ(load_mesh(out + "/front.stl", 1, "t").triangles.size(), 24u);
+  EXPECT_EQ(load_mesh(out + "/back.stl", 1, "t").triangles.size(), 2u * 16 * 16);
+  EXPECT_EQ(load_mesh(out + "/front.stl", 1, "t").triangles.size(), 2u * 16 * 16);
   const std::string bad = std::string(MILLSIM_BINARY) + " mill-mesh --angle 75 --out " + out + " 2> /dev/null";
   EXPECT_NE(std::system(bad.c_str()), 0);
 }

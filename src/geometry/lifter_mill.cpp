@@ -67,19 +67,29 @@ void add_cylinder(TriangleMesh& m, double radius, double length, int segments) {
   }
 }
 
-// A fan from the centre: no sliver triangles, and one vertex order flip
-// is all that separates the back wall from the front wall.
-TriangleMesh make_disk(double radius, double z, int segments, bool normal_plus_z) {
+// An end wall is a square plate a little wider than the shell, cut into a grid
+// of about 0.1 m cells. Only its part inside the shell can be touched; the grid
+// keeps every triangle's bounding box local, where a fan from the centre gives
+// slivers whose boxes reach across the wall and reach every body near it.
+int plate_cells(double radius) { return std::max(2, static_cast<int>(std::ceil(2.04 * radius / 0.1))); }
+
+TriangleMesh make_disk(double radius, double z, int /*segments*/, bool normal_plus_z) {
   TriangleMesh m;
-  m.vertices.push_back({0, 0, z});
-  for (int i = 0; i < segments; ++i) m.vertices.push_back(on_circle(radius, 2 * kPi * i / segments, z));
-  for (int i = 0; i < segments; ++i) {
-    const int a = 1 + i, b = 1 + (i + 1) % segments;
-    if (normal_plus_z)
-      m.triangles.push_back({0, a, b});
-    else
-      m.triangles.push_back({0, b, a});
-  }
+  const int n = plate_cells(radius);
+  const double half = 1.02 * radius, h = 2 * half / n;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) m.vertices.push_back({-half + i * h, -half + j * h, z});
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+      if (normal_plus_z) {
+        m.triangles.push_back({a, b, d});
+        m.triangles.push_back({a, d, c});
+      } else {
+        m.triangles.push_back({a, d, b});
+        m.triangles.push_back({a, c, d});
+      }
+    }
   return m;
 }
 
