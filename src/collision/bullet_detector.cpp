@@ -42,7 +42,7 @@ class BulletDetector final : public CollisionDetector {
         shape = std::make_unique<btSphereShape>(b.radius);
       } else {
         shape = std::make_unique<btCylinderShape>(btVector3(b.radius, 0.5 * b.length, b.radius));
-        shape->setMargin(btScalar(0.01 * b.radius));
+        shape->setMargin(btScalar(0.04 * b.radius));
       }
       auto obj = std::make_unique<btCollisionObject>();
       obj->setCollisionShape(shape.get());

@@ -6,6 +6,7 @@
 // stays at mu|f_n| while the slip goes on and relaxes at once when it reverses.
 #include <cmath>
 
+#include "contact/dashpot.hpp"
 #include "contact/registry.hpp"
 
 namespace millsim {
@@ -13,6 +14,7 @@ namespace {
 
 class HistoryTangential final : public TangentialModel {
  public:
+  explicit HistoryTangential(bool exact) : exact_(exact) {}
   void apply(const PairParams& p, const ContactKinematics& k, ContactHistory& h,
              ContactForces& f) const override {
     Vec3 xi = h.xi;
@@ -23,7 +25,7 @@ class HistoryTangential final : public TangentialModel {
       xi = l2 > 0 ? Vec3(xi * (len / l2)) : Vec3::Zero();
     }
     xi += k.vt * k.dt;
-    const double ct = 2.0 * p.zeta_t * std::sqrt(k.m_eff * p.kt);
+    const double ct = dashpot(p.zeta_t, k.m_eff, p.kt, k.dt, exact_);
     Vec3 ft = -p.kt * xi - ct * k.vt;
     const double cap = p.mu * std::abs(f.fn);
     const double mag = ft.norm();
@@ -36,10 +38,13 @@ class HistoryTangential final : public TangentialModel {
     f.ft = ft;
     f.e_t = 0.5 * p.kt * xi.squaredNorm();
   }
+
+ private:
+  bool exact_;
 };
 
 const bool registered = register_model<TangentialModel>(
-    "history", [](const ParamFn&) { return std::make_unique<HistoryTangential>(); });
+    "history", [](const ParamFn& param) { return std::make_unique<HistoryTangential>(param("exact_damping", 1.0) != 0.0); });
 
 }  // namespace
 }  // namespace millsim
