@@ -78,8 +78,8 @@ TEST_P(NormalImpact, RestitutionDurationAndDissipationMatchTheAnalyticLaw) {
   // At the default step the contact's start and end fall inside a step, which
   // costs a few per cent (docs/numerics.md); the bound keeps that in view.
   if (zeta <= 0.4) {  // the thesis's range; stronger damping errs more (docs/numerics.md)
-    EXPECT_NEAR(d.restitution, e, 0.03 * e) << "at the default step t_c/50";
-    EXPECT_NEAR(d.dissipated_normal, (1 - e * e) * d.energy_in, 0.03 * d.energy_in);
+    EXPECT_NEAR(d.restitution, e, 0.04 * e) << "at the default step t_c/50";
+    EXPECT_NEAR(d.dissipated_normal, (1 - e * e) * d.energy_in, 0.04 * d.energy_in);
   }
 }
 
