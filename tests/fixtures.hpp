@@ -79,3 +79,37 @@ inline PairParams pair(double kn, double zeta, double mu) {
 }
 
 }  // namespace millsim::test
+
+#include "geometry/lifter_mill.hpp"
+
+namespace millsim::test {
+
+// A lab mill (R = 0.762 m, 12 lifters) of the given length with `count` balls.
+inline MillModel mill_model(double length, int count, double lifter_angle_deg, const PairParams& p,
+                            double omega = 0, double settle = 0, double radius = 0.0253, double mass = 0.0438) {
+  LifterMillParams lp;
+  lp.length = length;
+  lp.lifter_angle_deg = lifter_angle_deg;
+  const MillParts parts = make_lifter_mill(lp);
+  ModelSpec spec;
+  spec.bodies.assign(count, sphere(radius, mass));
+  spec.parts = {parts.shell, parts.back, parts.front};
+  spec.pair = p;
+  MillModel m;
+  m.bodies = spec.bodies;
+  m.charge_count = count;
+  for (std::size_t k = 0; k < spec.parts.size(); ++k) m.parts.push_back(MeshPart{"part" + std::to_string(k), spec.parts[k], 0});
+  m.materials = {"test"};
+  m.pairs = {p};
+  m.mill_radius = lp.inner_radius;
+  m.mill_length = length;
+  m.pe_origin = Vec3(0, -lp.inner_radius, 0);
+  m.drive.omega = omega;
+  m.drive.ramp_time = 0;
+  m.settle_time = settle;
+  m.law = std::make_shared<ContactLaw>(ContactLawNames{}, [](const std::string&, double f) { return f; });
+  compile_model(m, StepChoice{});
+  return m;
+}
+
+}  // namespace millsim::test
