@@ -34,7 +34,12 @@ int run(const RunArgs& a) {
   if (!dir.empty() && !std::filesystem::is_directory(dir))
     throw InputError("--out " + a.out + ": directory " + dir.string() + " does not exist");
 
-  MillState s = initial_state(m);
+  MillState s;
+  try {
+    s = initial_state(m);
+  } catch (const InputError& e) {
+    throw InputError(a.scene + ": " + e.what());
+  }
   Workspace ws(m);
   io::RunWriter writer(a.out, m);
   std::signal(SIGINT, on_signal);
