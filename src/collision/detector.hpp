@@ -15,7 +15,8 @@ class CollisionDetector {
  public:
   virtual ~CollisionDetector() = default;
   // Appends the touching points at the state's positions and mill angle, in an
-  // order that depends only on the state (determinism).
+  // order that depends only on the state (determinism), the points of one pair
+  // next to each other.
   virtual void detect(const MillModel& m, const MillState& s, std::vector<RawContact>& out) = 0;
 };
 

@@ -6,10 +6,6 @@ namespace millsim {
 
 void merge_contacts(std::vector<RawContact>& raw, double merge_cos, std::vector<Contact>& out) {
   out.clear();
-  // Stable sort: within a pair the backend's order is kept, so ties resolve the same way each run.
-  std::stable_sort(raw.begin(), raw.end(), [](const RawContact& l, const RawContact& r) {
-    return l.a != r.a ? l.a < r.a : l.b < r.b;
-  });
   std::vector<char> used;
   for (std::size_t i = 0; i < raw.size();) {
     std::size_t j = i;

@@ -12,7 +12,8 @@ namespace millsim {
 // one face (or adjacent facets of the shell) act once, while a ball wedged
 // between a lifter face and the shell keeps two contacts.
 // Merged: depth = max, point and normal = depth-weighted means.
-// raw is sorted in place by (a, b).
+// Backends report the points of one pair next to each other (a Bullet manifold,
+// one sphere's query of one part), so runs of equal (a, b) are merged without sorting.
 void merge_contacts(std::vector<RawContact>& raw, double merge_cos, std::vector<Contact>& out);
 
 }  // namespace millsim

@@ -37,9 +37,16 @@ struct TriangleQuery final : btTriangleCallback {
 };
 
 class SphereDetector final : public CollisionDetector {
+  struct PartBounds {
+    double rho_min, z_lo, z_hi;  // m, nearest approach to the axis; axial extent (mill frame)
+  };
+
  public:
   explicit SphereDetector(const MillModel& m) {
-    for (const auto& part : m.parts) parts_.push_back(std::make_unique<MeshBvh>(part.mesh));
+    for (const auto& part : m.parts) {
+      parts_.push_back(std::make_unique<MeshBvh>(part.mesh));
+      bounds_.push_back(part_bounds(part.mesh));
+    }
     // Cell size: the largest diameter among bodies no larger than 1.5x the charge's
     // typical one; bigger bodies (an instrumented ball) are tested against all.
     std::vector<double> d;
@@ -66,6 +73,25 @@ class SphereDetector final : public CollisionDetector {
   }
 
  private:
+  struct Packed {
+    Vec3 x;
+    double r;
+    int id;
+  };
+
+  static void touch(const Packed& p, const Packed& q, std::vector<RawContact>& out) {
+    const Vec3 d = p.x - q.x;
+    const double d2 = d.squaredNorm(), rr = p.r + q.r;
+    if (d2 >= rr * rr || d2 == 0) return;
+    const bool p_first = p.id < q.id;
+    const Packed& a = p_first ? p : q;
+    const Packed& b = p_first ? q : p;
+    const double dist = std::sqrt(d2);
+    const Vec3 n = (p_first ? d : Vec3(-d)) / dist;
+    const double depth = rr - dist;
+    out.push_back(RawContact{a.id, b.id, b.x + n * (b.r - 0.5 * depth), n, depth});
+  }
+
   static void touch(const MillModel& m, const MillState& s, int i, int j, std::vector<RawContact>& out) {
     const double ri = m.bodies[i].radius, rj = m.bodies[j].radius;
     const Vec3 d = s.x[i] - s.x[j];
@@ -109,9 +135,13 @@ class SphereDetector final : public CollisionDetector {
       ++start_[cell_of_[k] + 1];
     }
     for (std::size_t c = 0; c < ncell; ++c) start_[c + 1] += start_[c];
-    sorted_.resize(small_.size());
+    // Positions and radii copied in cell order: the pair loops then read memory in sequence.
+    packed_.resize(small_.size());
     fill_ = start_;
-    for (std::size_t k = 0; k < small_.size(); ++k) sorted_[fill_[cell_of_[k]]++] = small_[k];
+    for (std::size_t k = 0; k < small_.size(); ++k) {
+      const int i = small_[k];
+      packed_[fill_[cell_of_[k]]++] = Packed{s.x[i], m.bodies[i].radius, i};
+    }
     // Half-shell stencil: each neighbouring cell pair is visited once.
     static const int stencil[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1},
                                        {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},
@@ -123,13 +153,13 @@ class SphereDetector final : public CollisionDetector {
           const std::size_t b0 = start_[c], b1 = start_[c + 1];
           if (b0 == b1) continue;
           for (std::size_t p = b0; p < b1; ++p)
-            for (std::size_t q = p + 1; q < b1; ++q) touch(m, s, sorted_[p], sorted_[q], out);
+            for (std::size_t q = p + 1; q < b1; ++q) touch(packed_[p], packed_[q], out);
           for (const auto& o : stencil) {
             const int jx = ix + o[0], jy = iy + o[1], jz = iz + o[2];
             if (jx < 0 || jy < 0 || jz < 0 || jx >= nx || jy >= ny || jz >= nz) continue;
             const std::size_t cn = (static_cast<std::size_t>(jz) * ny + jy) * nx + jx;
             for (std::size_t p = b0; p < b1; ++p)
-              for (std::size_t q = start_[cn]; q < start_[cn + 1]; ++q) touch(m, s, sorted_[p], sorted_[q], out);
+              for (std::size_t q = start_[cn]; q < start_[cn + 1]; ++q) touch(packed_[p], packed_[q], out);
           }
         }
   }
@@ -139,6 +169,34 @@ class SphereDetector final : public CollisionDetector {
       for (int j : small_) touch(m, s, large_[k], j, out);
       for (std::size_t l = k + 1; l < large_.size(); ++l) touch(m, s, large_[k], large_[l], out);
     }
+  }
+
+  // Nearest approach of a part to the mill axis (the 2D distance from the origin to
+  // each triangle's projection on the cross-section) and its axial extent: most
+  // of the charge is farther from the shell than this and skips the BVH walk.
+  static PartBounds part_bounds(const TriangleMesh& mesh) {
+    PartBounds b{1e300, 1e300, -1e300};
+    auto seg = [](const Eigen::Vector2d& a, const Eigen::Vector2d& c) {
+      const Eigen::Vector2d ac = c - a;
+      const double l2 = ac.squaredNorm();
+      const double t = l2 > 0 ? std::clamp(-a.dot(ac) / l2, 0.0, 1.0) : 0.0;
+      return (a + t * ac).norm();
+    };
+    for (const auto& t : mesh.triangles) {
+      Eigen::Vector2d p[3];
+      for (int k = 0; k < 3; ++k) {
+        const Vec3& v = mesh.vertices[t[k]];
+        p[k] = Eigen::Vector2d(v.x(), v.y());
+        b.z_lo = std::min(b.z_lo, v.z());
+        b.z_hi = std::max(b.z_hi, v.z());
+      }
+      auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& w) { return u.x() * w.y() - u.y() * w.x(); };
+      const double c0 = cross(p[1] - p[0], -p[0]), c1 = cross(p[2] - p[1], -p[1]), c2 = cross(p[0] - p[2], -p[2]);
+      const bool inside = (c0 >= 0 && c1 >= 0 && c2 >= 0) || (c0 <= 0 && c1 <= 0 && c2 <= 0);
+      const double d = inside ? 0.0 : std::min({seg(p[0], p[1]), seg(p[1], p[2]), seg(p[2], p[0])});
+      b.rho_min = std::min(b.rho_min, d);
+    }
+    return b;
   }
 
   void mesh_pairs(const MillModel& m, const MillState& s, std::vector<RawContact>& out) {
@@ -154,7 +212,10 @@ class SphereDetector final : public CollisionDetector {
       query.a = i;
       const btVector3 lo(query.c.x() - query.r, query.c.y() - query.r, query.c.z() - query.r);
       const btVector3 hi(query.c.x() + query.r, query.c.y() + query.r, query.c.z() + query.r);
+      const double rho = std::hypot(query.c.x(), query.c.y());
       for (std::size_t p = 0; p < parts_.size(); ++p) {
+        const PartBounds& pb = bounds_[p];
+        if (rho + query.r <= pb.rho_min || query.c.z() + query.r <= pb.z_lo || query.c.z() - query.r >= pb.z_hi) continue;
         query.b = -1 - static_cast<int>(p);
         query.normals = &parts_[p]->normals();
         parts_[p]->shape()->processAllTriangles(&query, lo, hi);
@@ -166,7 +227,8 @@ class SphereDetector final : public CollisionDetector {
   double cell_ = 0;
   std::vector<int> small_, large_;
   std::vector<std::size_t> start_, fill_, cell_of_;
-  std::vector<int> sorted_;
+  std::vector<Packed> packed_;
+  std::vector<PartBounds> bounds_;
 };
 
 }  // namespace
