@@ -253,10 +253,10 @@ TEST_F(MeshFiles, StlRoundTripKeepsCountPositionsAndWinding) {
     }
   }
   // Corners at the same position are joined again (assimp alone keeps the
-  // three corners of every STL facet apart): centre + rim for a wall.
+  // three corners of every STL facet apart): the wall's grid points.
   const std::string path = (dir / "front.stl").string();
   write_stl(m.front, path, "front");
-  EXPECT_EQ(load_mesh(path, 1.0, "test").vertices.size(), 49u);
+  EXPECT_EQ(load_mesh(path, 1.0, "test").vertices.size(), m.front.vertices.size());
 }
 
 TEST_F(MeshFiles, LoadMeshAppliesScale) {
