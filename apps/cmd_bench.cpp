@@ -1,0 +1,108 @@
+// millsim bench: particle-timesteps per second of wall time with the drive on,
+// for lab-2d, lab-3d, and lab-3d lengthened to about 500 ... 20,000 balls, with
+// the share of each stage of the step. One core (the step is single-threaded).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "commands.hpp"
+#include "dynamics/initial_state.hpp"
+#include "dynamics/step.hpp"
+#include "geometry/lifter_mill.hpp"
+#include "scene/load_scene.hpp"
+
+namespace millsim::apps {
+namespace {
+
+struct BenchArgs {
+  std::string scenes = std::string(MILLSIM_SOURCE_DIR) + "/scenes";
+  std::vector<int> balls = {500, 1500, 5000, 20000};
+  double settle = 1.0, warm = 0.3;
+  long steps = 2000;
+  std::string json;
+};
+
+struct Figure {
+  std::string name;
+  int bodies;
+  long steps;
+  double wall, rate;
+  StageTimes times;
+};
+
+// Settles (untimed) with the drive already at speed, then times `steps` steps.
+Figure measure(const std::string& name, MillModel m, const BenchArgs& a) {
+  m.drive.ramp_time = 0;
+  MillState s = initial_state(m);
+  Workspace ws(m);
+  s.time = -a.settle;
+  const std::int64_t settle_steps = std::llround(a.settle / m.dt);
+  m.settle_time = settle_steps * m.dt;
+  s.time = -m.settle_time;
+  while (s.step < settle_steps + std::llround(a.warm / m.dt)) step(m, s, ws);
+  ws.times = StageTimes{};
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long k = 0; k < a.steps; ++k) step(m, s, ws);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Figure f{name, m.body_count(), a.steps, wall, a.steps * static_cast<double>(m.body_count()) / wall, ws.times};
+  const double sum = f.times.detect + f.times.forces + f.times.integrate + f.times.account;
+  std::printf("%-22s %6d bodies  %9.3g particle-steps/s  %7.2f us/particle-step  "
+              "detect %4.1f%%  forces %4.1f%%  integrate %4.1f%%  books %4.1f%%\n",
+              name.c_str(), f.bodies, f.rate, 1e6 / f.rate, 100 * f.times.detect / sum, 100 * f.times.forces / sum,
+              100 * f.times.integrate / sum, 100 * f.times.account / sum);
+  std::fflush(stdout);
+  return f;
+}
+
+// lab-3d with the mill lengthened so that ~n balls keep the 30 % fill.
+MillModel longer_lab3d(const std::string& scene, int n) {
+  const double length = 0.3048 * n / 1475.0;
+  MillModel m = load_scene(scene, {"mill.length=" + std::to_string(length), "charge.placement=\"lattice\""});
+  LifterMillParams p;
+  p.length = length;
+  const MillParts parts = make_lifter_mill(p);
+  m.parts[0].mesh = parts.shell;
+  m.parts[1].mesh = parts.back;
+  m.parts[2].mesh = parts.front;
+  m.parts[2].mesh = parts.front;
+  return m;
+}
+
+int bench(const BenchArgs& a) {
+  std::printf("millsim bench: %ld timed steps each after %.2f s of settling with the drive on\n", a.steps, a.settle);
+  std::vector<Figure> figs;
+  figs.push_back(measure("lab-2d", load_scene(a.scenes + "/lab-2d.toml"), a));
+  figs.push_back(measure("lab-3d", load_scene(a.scenes + "/lab-3d.toml"), a));
+  for (int n : a.balls) figs.push_back(measure("lab-3d x" + std::to_string(n), longer_lab3d(a.scenes + "/lab-3d.toml", n), a));
+  if (!a.json.empty()) {
+    std::ofstream out(a.json + ".tmp");
+    out << "[\n";
+    for (std::size_t i = 0; i < figs.size(); ++i) {
+      const Figure& f = figs[i];
+      out << "  {\"name\": \"" << f.name << "\", \"bodies\": " << f.bodies << ", \"steps\": " << f.steps
+          << ", \"wall_s\": " << f.wall << ", \"particle_steps_per_s\": " << f.rate << ", \"detect_s\": "
+          << f.times.detect << ", \"forces_s\": " << f.times.forces << ", \"integrate_s\": " << f.times.integrate
+          << ", \"books_s\": " << f.times.account << "}" << (i + 1 < figs.size() ? "," : "") << "\n";
+    }
+    out << "]\n";
+    out.close();
+    std::rename((a.json + ".tmp").c_str(), a.json.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto a = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand("bench", "Measure particle-timesteps per second (drive on) and the stage profile");
+  cmd->add_option("--scenes", a->scenes, "Folder with lab-2d.toml and lab-3d.toml");
+  cmd->add_option("--steps", a->steps, "Timed steps per case");
+  cmd->add_option("--balls", a->balls, "Ball counts for the scaling cases (lab-3d lengthened)");
+  cmd->add_option("--settle", a->settle, "Untimed settling before timing [s]");
+  cmd->add_option("--json", a->json, "Also write the figures as JSON");
+  cmd->callback([a] { bench(*a); });
+}
+
+}  // namespace millsim::apps
