@@ -64,7 +64,7 @@ int run(const RunArgs& a) {
   for (const auto& b : m.bodies) charge_mass += b.mass;
   std::printf("millsim run: %s -> %s\n", a.scene.c_str(), a.out.c_str());
   std::printf("  bodies          %d (%d charge), %zu mesh parts, collision %s\n", m.body_count(), m.charge_count,
-              m.parts.size(), m.backend == CollisionBackend::Spheres ? "spheres" : "bullet");
+              m.parts.size(), m.backend == CollisionBackend::Analytic ? "analytic" : "bullet");
   std::printf("  time step       %.4g s (t_c = %.4g s, t_c/dt = %.1f)\n", m.dt, m.contact_time, m.contact_time / m.dt);
   std::printf("  steps           %lld (settling %.3g s, driven %.3g s at %.4g rad/s)\n",
               static_cast<long long>(s.step), m.settle_time, m.duration, m.drive.omega);

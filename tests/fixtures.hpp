@@ -46,7 +46,7 @@ struct ModelSpec {
   ContactLawNames law;
   double alpha = 1.0, omega0 = 0.01;
   double dt_fraction = 0.02;
-  CollisionBackend backend = CollisionBackend::Spheres;
+  CollisionBackend backend = CollisionBackend::Analytic;
 };
 
 inline MillModel make_model(const ModelSpec& spec) {

@@ -86,7 +86,7 @@ TEST_P(NormalImpact, RestitutionDurationAndDissipationMatchTheAnalyticLaw) {
 INSTANTIATE_TEST_SUITE_P(
     BallBallAndBallMesh, NormalImpact,
     ::testing::Combine(::testing::Bool(), ::testing::Values(0.0, 0.1, 0.3, 0.4, 0.5),
-                       ::testing::Values(CollisionBackend::Spheres, CollisionBackend::Bullet)));
+                       ::testing::Values(CollisionBackend::Analytic, CollisionBackend::Bullet)));
 
 }  // namespace
 }  // namespace millsim::test

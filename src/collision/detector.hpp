@@ -1,7 +1,8 @@
 #pragma once
 // Collision detection behind one interface: the rest of the code sees RawContacts
-// and never a Bullet type. Two backends: Bullet's full pipeline (any shape), and
-// a sphere-only path (cell list for sphere pairs, Bullet's BVH for the mesh).
+// and never a Bullet type. Two backends: Bullet's full pipeline (GJK/EPA, any
+// convex shape), and the analytic one for spheres and cylinders (cell list for
+// body pairs, Bullet's BVH of the mill mesh, closed-form narrowphase).
 #include <memory>
 #include <vector>
 
@@ -21,7 +22,7 @@ class CollisionDetector {
 };
 
 std::unique_ptr<CollisionDetector> make_bullet_detector(const MillModel& m);
-std::unique_ptr<CollisionDetector> make_sphere_detector(const MillModel& m);
+std::unique_ptr<CollisionDetector> make_analytic_detector(const MillModel& m);
 std::unique_ptr<CollisionDetector> make_detector(const MillModel& m);
 
 }  // namespace millsim

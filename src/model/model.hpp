@@ -15,7 +15,7 @@
 
 namespace millsim {
 
-enum class CollisionBackend { Spheres, Bullet };
+enum class CollisionBackend { Analytic, Bullet };
 
 struct OutputModel {
   double rate = 100;               // Hz, whole charge, mill and energy
@@ -50,7 +50,7 @@ struct MillModel {
   OutputModel output;
   std::uint64_t seed = 1;
   int threads = 1;
-  CollisionBackend backend = CollisionBackend::Spheres;
+  CollisionBackend backend = CollisionBackend::Analytic;
 
   std::string scene_path;          // where the scene came from ("" if built in code)
   std::string resolved_scene;      // TOML text with every default and override filled in

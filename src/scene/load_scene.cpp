@@ -76,8 +76,8 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   if (m.threads != 1) sim.fail("threads", "only 1 is supported in this version");
   m.gravity = sim.vec3("gravity", Vec3(0, -9.81, 0));
   const std::string backend = sim.string("collision", "auto");
-  if (backend != "auto" && backend != "bullet" && backend != "spheres")
-    sim.fail("collision", "must be \"auto\", \"bullet\" or \"spheres\"");
+  if (backend != "auto" && backend != "bullet" && backend != "analytic")
+    sim.fail("collision", "must be \"auto\", \"analytic\" or \"bullet\"");
 
   const TableReader out = top.table("output");
   m.output.rate = out.positive("rate", 100.0);
@@ -218,10 +218,7 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
     for (const auto& part : m.parts) require(static_cast<int>(a), part.material);
   }
 
-  bool all_spheres = true;
-  for (const auto& b : m.bodies) all_spheres &= b.shape == Shape::Sphere;
-  if (backend == "spheres" && !all_spheres) sim.fail("collision", "\"spheres\" needs a charge of spheres only");
-  m.backend = (backend == "bullet" || !all_spheres) ? CollisionBackend::Bullet : CollisionBackend::Spheres;
+  m.backend = backend == "bullet" ? CollisionBackend::Bullet : CollisionBackend::Analytic;
 
   reject_unknown_keys(root, ctx);
   try {
