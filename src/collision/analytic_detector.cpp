@@ -160,20 +160,22 @@ class AnalyticDetector final : public CollisionDetector {
     }
     if (cell_ <= 0) cell_ = median > 0 ? median : 1.0;
     prim_.resize(m.bodies.size());
+    for (int i = 0; i < m.body_count(); ++i) {
+      const BodyModel& b = m.bodies[i];
+      Primitive& p = prim_[i];
+      p.r = b.radius;
+      p.bound = b.bounding_radius();
+      p.cylinder = b.shape == Shape::Cylinder;
+      p.h = 0.5 * b.length;
+      axis_p_.push_back(b.R_bp.transpose() * Vec3::UnitY());  // the body-frame y axis, principal frame
+    }
   }
 
   void detect(const MillModel& m, const MillState& s, std::vector<RawContact>& out) override {
     for (int i = 0; i < m.body_count(); ++i) {
-      const BodyModel& b = m.bodies[i];
       Primitive& p = prim_[i];
       p.c = s.x[i];
-      p.r = b.radius;
-      p.bound = b.bounding_radius();
-      p.cylinder = b.shape == Shape::Cylinder;
-      if (p.cylinder) {
-        p.h = 0.5 * b.length;
-        p.axis = s.q[i] * (b.R_bp.transpose() * Vec3::UnitY());  // the body-frame y axis
-      }
+      if (p.cylinder) p.axis = s.q[i] * axis_p_[i];
     }
     body_pairs(out);
     large_pairs(out);
@@ -332,6 +334,7 @@ class AnalyticDetector final : public CollisionDetector {
   bool has_cylinders_ = false;
   std::vector<int> small_, large_;
   std::vector<Primitive> prim_;
+  std::vector<Vec3> axis_p_;
   std::vector<std::size_t> start_, fill_, cell_of_;
   std::vector<Packed> packed_;
 };

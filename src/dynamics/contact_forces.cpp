@@ -44,7 +44,7 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
   const Vec3 w_mill = Vec3(0, 0, s.mill_omega);
 
   for (Contact& c : s.contacts) {
-    const BodyModel& A = m.bodies[c.a];
+    const Workspace::BodyHot& A = ws.hot[c.a];
     ContactKinematics k;
     k.n = c.normal;
     k.delta = c.delta;
@@ -54,7 +54,7 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     Vec3 vb, wb;
     int mat_b;
     if (c.b >= 0) {
-      const BodyModel& B = m.bodies[c.b];
+      const Workspace::BodyHot& B = ws.hot[c.b];
       k.rb = c.point - s.x[c.b];
       vb = s.v[c.b] + s.w[c.b].cross(k.rb);
       wb = s.w[c.b];

@@ -103,6 +103,22 @@ MillState initial_state(const MillModel& m) {
         throw InputError("charge.count: " + std::to_string(m.charge_count) +
                          " bodies do not fit in the mill (room for " + std::to_string(i) + " at this placement)");
       pos[i] = cand[next++];
+    }
+    // Number the charge along the mill axis: the cell list walks z-major and axial
+    // mixing is slow, so neighbours in space stay neighbours in memory (at 20,000
+    // balls the bodies no longer fit in cache and random numbering doubles the cost).
+    std::vector<Vec3> chosen;
+    for (int i = 0; i < m.charge_count; ++i)
+      if (!m.bodies[i].start) chosen.push_back(pos[i]);
+    std::stable_sort(chosen.begin(), chosen.end(), [](const Vec3& a, const Vec3& b) {
+      if (a.z() != b.z()) return a.z() < b.z();
+      if (a.y() != b.y()) return a.y() < b.y();
+      return a.x() < b.x();
+    });
+    std::size_t k = 0;
+    for (int i = 0; i < m.charge_count; ++i) {
+      if (m.bodies[i].start) continue;
+      pos[i] = chosen[k++];
       if (m.placement.random) pos[i] += jitter * Vec3(uni(rng), uni(rng), uni(rng));
     }
   }

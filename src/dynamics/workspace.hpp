@@ -18,6 +18,13 @@ struct Workspace {
   explicit Workspace(const MillModel& m);
 
   std::unique_ptr<CollisionDetector> detector;
+
+  // What the force stage reads of each body, packed (the full BodyModel is cold).
+  struct BodyHot {
+    double mass, radius, rolling_inertia;
+    int material;
+  };
+  std::vector<BodyHot> hot;
   std::vector<RawContact> raw;
   std::vector<std::vector<HistoryEntry>> next_history;
 
