@@ -25,8 +25,12 @@ TEST_P(EnergyBalance, WorkInEqualsEnergyChangePlusDissipation) {
   EXPECT_LT(std::abs(balance_error(m, s)), 0.01 * e.work_in)
       << "work_in " << e.work_in << " J, dissipated " << e.dissipated() << " J";
   EXPECT_GT(e.diss_n, 0.0);
-  if (m.law->names().torque == "standard") EXPECT_GT(e.diss_t, 0.0);
-  if (m.law->names().rolling != "none") EXPECT_GT(e.diss_r, 0.0);
+  if (m.law->names().torque == "standard") {
+    EXPECT_GT(e.diss_t, 0.0);
+  }
+  if (m.law->names().rolling != "none") {
+    EXPECT_GT(e.diss_r, 0.0);
+  }
   RecordProperty("relative_error", std::to_string(balance_error(m, s) / e.work_in));
 }
 

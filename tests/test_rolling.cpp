@@ -89,7 +89,7 @@ TEST(TorqueModels, ScaledTorqueAtAlphaZeroNeverSpinsASlidingSphere) {
   while (f.s.time < 0.4) {
     step(f.m, f.s, ws);
     wmax = std::max(wmax, f.s.w[0].norm());
-    if (f.s.time < 0.6) EXPECT_GT(f.s.v[0].x(), 0.0);
+    EXPECT_GT(f.s.v[0].x(), 0.0);  // still sliding forward
   }
   EXPECT_LT(wmax, 1e-12);  // rounding only: the normal force points through the centre
   // Pure sliding: v = v0 - mu g t.
