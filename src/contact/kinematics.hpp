@@ -36,6 +36,7 @@ struct ContactForces {
   Vec3 mb_t = Vec3::Zero();  // N m, moment on b from the tangential force
   Vec3 m_roll = Vec3::Zero();  // N m, rolling-resistance moment on a
   double e_n = 0, e_t = 0, e_r = 0;  // J, elastic energy held by the normal, tangential, rolling springs
+  double power = 0;  // W, dissipated now by the dashpots, slip and rolling (heats the bodies)
   bool sliding = false;
 };
 

@@ -19,6 +19,7 @@ class LinearNormal final : public NormalModel {
     f.fn = p.kn * k.delta - cn * k.vn;
     if (no_tension_ && f.fn < 0) f.fn = 0;
     f.e_n = 0.5 * p.kn * k.delta * k.delta;
+    f.power += cn * k.vn * k.vn;
   }
 
  private:

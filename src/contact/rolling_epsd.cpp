@@ -30,9 +30,11 @@ class EpsdRolling final : public RollingModel {
     if (mag > mmax) {
       mk = mag > 0 ? Vec3(mk * (mmax / mag)) : Vec3::Zero();
       f.m_roll = mk;
+      f.power += mmax * wt.norm();
     } else {
       const double cr = 2.0 * p.zeta_r * std::sqrt(k.i_eff * kr);
       f.m_roll = mk - cr * wt;
+      f.power += cr * wt.squaredNorm();
     }
     h.mr = mk;
     f.e_r = 0.5 * mk.squaredNorm() / kr;

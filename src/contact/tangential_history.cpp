@@ -36,6 +36,7 @@ class HistoryTangential final : public TangentialModel {
     }
     h.xi = xi;
     f.ft = ft;
+    f.power += f.sliding ? cap * k.vt.norm() : ct * k.vt.squaredNorm();
     f.e_t = 0.5 * p.kt * xi.squaredNorm();
   }
 

@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <vector>
 
@@ -11,8 +13,41 @@
 
 namespace millsim::io {
 
-struct RunWriter::Impl {
+struct RunWriter::Impl final : InstrumentSink {
   H5Writer file;
+  InstrumentBank bank;
+  struct Sensors {
+    Series *gyro_t = nullptr, *gyro_clean = nullptr, *gyro = nullptr;
+    Series *acc_t = nullptr, *acc_clean = nullptr, *acc = nullptr;
+    Series *temp_t = nullptr, *temp = nullptr, *heat = nullptr;
+    Series *cam_t = nullptr, *cam = nullptr;
+  };
+  std::vector<Sensors> sensors;
+
+  void gyro(int k, double t, const Vec3& clean, const Vec3& measured) override {
+    sensors[k].gyro_t->append(&t);
+    sensors[k].gyro_clean->append(clean.data());
+    sensors[k].gyro->append(measured.data());
+  }
+  void accel(int k, double t, const Vec3 clean[2], const Vec3 measured[2]) override {
+    const double c[6] = {clean[0].x(), clean[0].y(), clean[0].z(), clean[1].x(), clean[1].y(), clean[1].z()};
+    const double v[6] = {measured[0].x(), measured[0].y(), measured[0].z(),
+                         measured[1].x(), measured[1].y(), measured[1].z()};
+    sensors[k].acc_t->append(&t);
+    sensors[k].acc_clean->append(c);
+    sensors[k].acc->append(v);
+  }
+  void temperature(int k, double t, double kelvin, double heat_in) override {
+    sensors[k].temp_t->append(&t);
+    sensors[k].temp->append(&kelvin);
+    sensors[k].heat->append(&heat_in);
+  }
+  void camera(int k, double t, double x, double y) override {
+    const double p[2] = {x, y};
+    sensors[k].cam_t->append(&t);
+    sensors[k].cam->append(p);
+  }
+
   std::size_t n;
   Series *time, *pos, *quat, *vel, *omega;
   Series *mill_angle, *mill_omega, *mill_torque, *mill_torque_now, *contacts;
@@ -24,7 +59,7 @@ struct RunWriter::Impl {
   std::vector<Probe> probes;
   std::vector<double> row;
 
-  Impl(const std::string& path, const MillModel& m) : file(path), n(m.bodies.size()) {
+  Impl(const std::string& path, const MillModel& m) : file(path), bank(m), n(m.bodies.size()) {
     std::vector<std::string> names, shapes, materials;
     std::vector<double> mass, inertia, radius, length, instrumented;
     for (const auto& b : m.bodies) {
@@ -51,6 +86,11 @@ struct RunWriter::Impl {
     if (!parts.empty()) file.write_strings("/mill/parts", parts);
     file.write("/mill/radius", {m.mill_radius}, {});
     file.write("/mill/length", {m.mill_length}, {});
+    file.set_attr("/mill", "lifters", static_cast<std::int64_t>(m.lifters));
+    file.set_attr("/mill", "speed_percent_critical",
+                  m.mill_radius > 0 ? 100 * m.drive.omega / std::sqrt(m.gravity.norm() / m.mill_radius) : 0.0);
+    file.set_attr("/mill", "omega_steady", m.drive.omega);
+    file.set_attr("/mill", "ramp_time", m.drive.ramp_time);
 
     file.set_attr("/", "program", std::string("millsim"));
     file.set_attr("/", "version", std::string(MILLSIM_VERSION));
@@ -87,6 +127,37 @@ struct RunWriter::Impl {
     dis_n = &file.series("/energy/dissipated_normal", {});
     dis_t = &file.series("/energy/dissipated_tangential", {});
     dis_r = &file.series("/energy/dissipated_rolling", {});
+    for (const InstrumentSpec& spec : m.instruments) {
+      const std::string g = "/instruments/" + m.bodies[spec.body].name;
+      file.set_attr(g, "body_index", static_cast<std::int64_t>(spec.body));
+      Sensors k;
+      if (spec.gyro) {
+        file.set_attr(g + "/gyro", "rate", 1.0 / (std::max<std::int64_t>(1, std::llround(1.0 / (spec.gyro->rate * m.dt))) * m.dt));
+        file.set_attr(g + "/gyro", "noise_sd", spec.gyro->noise ? spec.gyro->noise_sd : 0.0);
+        file.set_attr(g + "/gyro", "range", spec.gyro->saturate ? spec.gyro->range : 0.0);
+        k.gyro_t = &file.series(g + "/gyro/time", {});
+        k.gyro = &file.series(g + "/gyro/measured", {3});
+        k.gyro_clean = &file.series(g + "/gyro/clean", {3});
+      }
+      if (spec.accel) {
+        file.write(g + "/accelerometers/offsets", {spec.accel->offsets[0].x(), spec.accel->offsets[0].y(),
+                                                   spec.accel->offsets[0].z(), spec.accel->offsets[1].x(),
+                                                   spec.accel->offsets[1].y(), spec.accel->offsets[1].z()}, {2, 3});
+        k.acc_t = &file.series(g + "/accelerometers/time", {});
+        k.acc = &file.series(g + "/accelerometers/measured", {2, 3});
+        k.acc_clean = &file.series(g + "/accelerometers/clean", {2, 3});
+      }
+      if (spec.thermal) {
+        k.temp_t = &file.series(g + "/temperature/time", {});
+        k.temp = &file.series(g + "/temperature/kelvin", {});
+        k.heat = &file.series(g + "/temperature/heat_in", {});
+      }
+      if (spec.camera) {
+        k.cam_t = &file.series(g + "/camera/time", {});
+        k.cam = &file.series(g + "/camera/position", {2});
+      }
+      sensors.push_back(k);
+    }
     for (int i = m.charge_count; i < m.body_count(); ++i) {
       const std::string g = "/instrumented/" + m.bodies[i].name;
       file.set_attr(g, "body_index", static_cast<std::int64_t>(i));
@@ -156,6 +227,10 @@ void RunWriter::on_output(const MillModel& m, const MillState& s, double torque_
   put(f.dis_n, s.energy.diss_n);
   put(f.dis_t, s.energy.diss_t);
   put(f.dis_r, s.energy.diss_r);
+}
+
+void RunWriter::on_step(const MillModel& m, const MillState& s, const Workspace& ws, std::int64_t step_index) {
+  impl_->bank.step(m, s, ws, step_index, *impl_);
 }
 
 void RunWriter::on_instrumented(const MillModel& m, const MillState& s) {

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "instruments/instrument_bank.hpp"
 #include "sim/simulation.hpp"
 
 namespace millsim::io {
@@ -16,6 +17,7 @@ class RunWriter final : public RunObserver {
 
   void on_output(const MillModel& m, const MillState& s, double torque_mean) override;
   void on_instrumented(const MillModel& m, const MillState& s) override;
+  void on_step(const MillModel& m, const MillState& s, const Workspace& ws, std::int64_t step_index) override;
   // Adds the run's summary attributes, closes and renames to the final path.
   void finish(const MillModel& m, const MillState& s, const RunResult& r);
   void abandon();  // closes and deletes the temporary file

@@ -47,6 +47,52 @@ BodyModel read_body(const TableReader& t, Materials& mats) {
   return b;
 }
 
+// Sub-tables gyro, accelerometers, temperature, camera switch the instruments on.
+InstrumentSpec read_instruments(const TableReader& t) {
+  InstrumentSpec spec;
+  if (t.has("gyro")) {
+    const TableReader g = t.table("gyro");
+    GyroSpec s;
+    s.rate = g.in_range("rate", 1.0, 1e5, s.rate);
+    s.noise = g.number("noise", 1.0) != 0;
+    s.noise_sd = g.in_range("noise_sd", 0.0, 100.0, s.noise_sd);
+    s.bias = g.vec3("bias", s.bias);
+    s.saturate = g.number("saturate", 1.0) != 0;
+    s.range = g.positive("range", s.range);
+    spec.gyro = s;
+  }
+  if (t.has("accelerometers")) {
+    const TableReader a = t.table("accelerometers");
+    AccelSpec s;
+    s.rate = a.in_range("rate", 1.0, 1e5, s.rate);
+    s.offsets[0] = a.vec3("offset_1", s.offsets[0]);
+    s.offsets[1] = a.vec3("offset_2", s.offsets[1]);
+    s.noise = a.number("noise", 1.0) != 0;
+    s.noise_sd = a.in_range("noise_sd", 0.0, 100.0, s.noise_sd);
+    s.saturate = a.number("saturate", 1.0) != 0;
+    s.range = a.positive("range", s.range);
+    spec.accel = s;
+  }
+  if (t.has("temperature")) {
+    const TableReader h = t.table("temperature");
+    ThermalSpec s;
+    s.rate = h.in_range("rate", 0.01, 1e5, s.rate);
+    s.heat_capacity = h.positive("heat_capacity", s.heat_capacity);
+    s.loss = h.in_range("loss", 0.0, 1e6, s.loss);
+    s.ambient = h.in_range("ambient", 200.0, 400.0, s.ambient);
+    s.share = h.in_range("share", 0.0, 1.0, s.share);
+    spec.thermal = s;
+  }
+  if (t.has("camera")) {
+    const TableReader c = t.table("camera");
+    CameraSpec s;
+    s.rate = c.in_range("rate", 0.1, 1e4, s.rate);
+    s.noise_sd = c.in_range("noise_sd", 0.0, 1.0, s.noise_sd);
+    spec.camera = s;
+  }
+  return spec;
+}
+
 // Rotates a mesh given with its mill axis along x or y so that the axis is z.
 void to_mill_frame(TriangleMesh& mesh, const std::string& axis, const Vec3& offset, double scale) {
   Mat3 R = Mat3::Identity();
@@ -89,6 +135,8 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   if (m.mill_radius < 0) mill.fail("radius", "must be >= 0");
   if (m.mill_length < 0) mill.fail("length", "must be >= 0");
   m.placement.clearance = mill.number("clearance", 0.05);
+  m.lifters = static_cast<int>(mill.integer("lifters", 12));
+  if (m.lifters < 0) mill.fail("lifters", "must be >= 0");
   const std::string axis = mill.string("axis", "z");
   if (axis != "x" && axis != "y" && axis != "z") mill.fail("axis", "must be \"x\", \"y\" or \"z\"");
   const double scale = mill.positive("scale", 1.0);
@@ -175,6 +223,9 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
     b.instrumented = true;
     if (t.has("position")) b.start = t.vec3("position");
     m.bodies.push_back(b);
+    InstrumentSpec spec = read_instruments(t);
+    spec.body = m.body_count() - 1;
+    if (spec.gyro || spec.accel || spec.thermal || spec.camera) m.instruments.push_back(spec);
   }
   if (m.bodies.empty()) top.fail("charge", "the scene has no bodies (charge.count or [[instrumented]])");
 

@@ -36,6 +36,7 @@ RunResult run_simulation(const MillModel& m, MillState& s, Workspace& ws, RunObs
     e.potential0 = potential(m, s);
     e.elastic0 = e.elastic();
     if (obs) {
+      obs->on_step(m, s, ws, 0);
       obs->on_output(m, s, s.mill_torque);
       if (m.charge_count < m.body_count()) obs->on_instrumented(m, s);
     }
@@ -63,6 +64,7 @@ RunResult run_simulation(const MillModel& m, MillState& s, Workspace& ws, RunObs
     if (k < 0) continue;
     torque_sum += s.mill_torque;
     ++torque_n;
+    if (obs) obs->on_step(m, s, ws, k);
     if (obs && k % stride == 0) {
       obs->on_output(m, s, torque_sum / torque_n);
       torque_sum = 0;

@@ -17,6 +17,8 @@ class RunObserver {
   virtual void on_output(const MillModel& m, const MillState& s, double torque_mean) = 0;
   // Instrumented bodies at their own (higher) rate.
   virtual void on_instrumented(const MillModel& m, const MillState& s) = 0;
+  // Every step from the drive start (step_index 0) on: virtual instruments sample here.
+  virtual void on_step(const MillModel&, const MillState&, const Workspace&, std::int64_t /*step_index*/) {}
 };
 
 struct Progress {
