@@ -1,15 +1,19 @@
 // millsim bench: particle-timesteps per second of wall time with the drive on,
 // for lab-2d, lab-3d, and lab-3d lengthened to about 500 ... 20,000 balls, with
 // the share of each stage of the step. One core (the step is single-threaded).
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "commands.hpp"
 #include "dynamics/initial_state.hpp"
 #include "dynamics/step.hpp"
 #include "geometry/lifter_mill.hpp"
+#include "geometry/stl_writer.hpp"
 #include "scene/load_scene.hpp"
 
 namespace millsim::apps {
@@ -55,17 +59,23 @@ Figure measure(const std::string& name, MillModel m, const BenchArgs& a) {
   return f;
 }
 
-// lab-3d with the mill lengthened so that ~n balls keep the 30 % fill.
+// lab-3d with the mill lengthened so that ~n balls keep the 30 % fill; its meshes
+// are written by the project's generator to a temporary folder.
 MillModel longer_lab3d(const std::string& scene, int n) {
   const double length = 0.3048 * n / 1475.0;
-  MillModel m = load_scene(scene, {"mill.length=" + std::to_string(length), "charge.placement=\"lattice\""});
   LifterMillParams p;
   p.length = length;
   const MillParts parts = make_lifter_mill(p);
-  m.parts[0].mesh = parts.shell;
-  m.parts[1].mesh = parts.back;
-  m.parts[2].mesh = parts.front;
-  m.parts[2].mesh = parts.front;
+  const auto dir = std::filesystem::temp_directory_path() / ("millsim-bench-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  write_stl(parts.shell, (dir / "shell.stl").string(), "shell");
+  write_stl(parts.back, (dir / "back.stl").string(), "back");
+  write_stl(parts.front, (dir / "front.stl").string(), "front");
+  MillModel m = load_scene(scene, {"mill.length=" + std::to_string(length), "charge.placement=\"lattice\"",
+                                   "mill.parts.0.mesh=\"" + (dir / "shell.stl").string() + "\"",
+                                   "mill.parts.1.mesh=\"" + (dir / "back.stl").string() + "\"",
+                                   "mill.parts.2.mesh=\"" + (dir / "front.stl").string() + "\""});
+  std::filesystem::remove_all(dir);
   return m;
 }
 

@@ -6,4 +6,6 @@ namespace millsim::apps {
 void add_run_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_mill_mesh_command(CLI::App& app);
+void add_measure_command(CLI::App& app);
+void add_compare_command(CLI::App& app);
 }  // namespace millsim::apps

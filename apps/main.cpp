@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   millsim::apps::add_run_command(app);
   millsim::apps::add_bench_command(app);
   millsim::apps::add_mill_mesh_command(app);
+  millsim::apps::add_measure_command(app);
+  millsim::apps::add_compare_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,82 @@
+#include "measure/run_reader.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "io/h5file.hpp"
+
+namespace millsim::measure {
+namespace {
+
+TimeSeries3 series(const io::H5Reader& f, const std::string& t_path, const std::string& v_path, int width) {
+  TimeSeries3 s;
+  s.t = f.read(t_path);
+  const std::vector<double> v = f.read(v_path);
+  for (std::size_t k = 0; k < s.t.size(); ++k)
+    s.v.emplace_back(v[width * k], v[width * k + 1], width > 2 ? v[width * k + 2] : 0.0);
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> instrumented_bodies(const std::string& path) {
+  io::H5Reader f(path);
+  std::vector<std::string> names;
+  const std::string prefix = "/instruments/";
+  for (const auto& d : f.datasets()) {
+    if (d.rfind(prefix, 0) != 0) continue;
+    const std::string name = d.substr(prefix.size(), d.find('/', prefix.size()) - prefix.size());
+    if (names.empty() || names.back() != name) names.push_back(name);
+  }
+  return names;
+}
+
+BodySeries read_run(const std::string& path, const std::string& body) {
+  std::vector<std::string> names;
+  try {
+    names = instrumented_bodies(path);
+  } catch (const std::exception& e) {
+    throw InputError(path + ": not a readable millsim run (" + e.what() + ")");
+  }
+  if (names.empty()) throw InputError(path + ": the run has no instrumented body with instruments");
+  const std::string name = body.empty() ? names.front() : body;
+  bool found = false;
+  for (const auto& n : names) found |= n == name;
+  if (!found) throw InputError(path + ": --body " + name + ": no such instrumented body in the run");
+  io::H5Reader f(path);
+  const std::string g = "/instruments/" + name;
+  if (!f.has(g + "/gyro/measured") || !f.has(g + "/camera/position"))
+    throw InputError(path + ": " + g + ": needs both a gyro and a camera");
+  BodySeries b;
+  b.source = path;
+  b.body = name;
+  const auto idx = static_cast<std::size_t>(f.attr_int(g, "body_index"));
+  b.mass = f.read("/bodies/mass")[idx];
+  const auto I = f.read("/bodies/inertia");
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) b.inertia(r, c) = I[9 * idx + 3 * r + c];
+  b.mill_radius = f.read("/mill/radius")[0];
+  b.mill_speed_percent = f.attr_double("/mill", "speed_percent_critical");
+  b.lifters = static_cast<int>(f.attr_int("/mill", "lifters"));
+  b.gyro = series(f, g + "/gyro/time", g + "/gyro/measured", 3);
+  b.track = series(f, g + "/camera/time", g + "/camera/position", 2);
+  if (b.track.t.size() > 1) b.camera_rate = (b.track.t.size() - 1) / (b.track.t.back() - b.track.t.front());
+  if (f.has(g + "/accelerometers/measured")) {
+    TimeSeries3 a1, a2;
+    a1.t = a2.t = f.read(g + "/accelerometers/time");
+    const auto v = f.read(g + "/accelerometers/measured");
+    for (std::size_t k = 0; k < a1.t.size(); ++k) {
+      a1.v.emplace_back(v[6 * k], v[6 * k + 1], v[6 * k + 2]);
+      a2.v.emplace_back(v[6 * k + 3], v[6 * k + 4], v[6 * k + 5]);
+    }
+    b.accel_1 = a1;
+    b.accel_2 = a2;
+  }
+  if (f.has(g + "/temperature/kelvin")) {
+    b.temperature_t = f.read(g + "/temperature/time");
+    b.temperature = f.read(g + "/temperature/kelvin");
+  }
+  return b;
+}
+
+}  // namespace millsim::measure

@@ -1,0 +1,71 @@
+#include "measure/summary.hpp"
+
+#include "stats/distributions.hpp"
+
+namespace millsim::measure {
+
+Summary summarize(const Samples& s, std::uint64_t seed) {
+  Summary r;
+  r.name = s.name;
+  r.unit = s.unit;
+  r.m = stats::moments(s.x);
+  r.mean_ci = stats::mean_ci_thesis(r.m);
+  r.sd_ci = stats::sd_ci_thesis(r.m);
+  r.tau = stats::integrated_autocorrelation_time(s.x);
+  r.n_eff = stats::effective_sample_size(s.x);
+  r.mean_ci_ess = stats::mean_ci_ess(s.x);
+  r.sd_ci_ess = stats::sd_ci_ess(s.x);
+  r.boot = stats::block_bootstrap(s.x, seed, 500);
+  std::vector<double> sorted = s.x;
+  std::sort(sorted.begin(), sorted.end());
+  for (int k = 0; k <= 100; ++k) r.quantiles.push_back(stats::quantile_sorted(sorted, k / 100.0));
+  return r;
+}
+
+namespace {
+
+nlohmann::json interval(const stats::Interval& i) { return nlohmann::json::array({i.lo, i.hi}); }
+
+nlohmann::json section(const Summary& s) {
+  return {{"unit", s.unit},
+          {"n", s.m.n},
+          {"mean", s.m.mean},
+          {"mean_ci95", interval(s.mean_ci)},
+          {"sd", s.m.sd},
+          {"sd_ci95", interval(s.sd_ci)},
+          {"skewness", s.m.skewness},
+          {"kurtosis", s.m.kurtosis},
+          {"correlated",
+           {{"method", "effective sample size n/tau, tau from Sokal's window"},
+            {"tau_samples", s.tau},
+            {"n_eff", s.n_eff},
+            {"mean_ci95", interval(s.mean_ci_ess)},
+            {"sd_ci95", interval(s.sd_ci_ess)}}},
+          {"bootstrap",
+           {{"method", "circular block bootstrap, 500 replicates"},
+            {"block", s.boot.block},
+            {"mean_ci95", interval(s.boot.mean)},
+            {"sd_ci95", interval(s.boot.sd)},
+            {"skewness_ci95", interval(s.boot.skewness)}}},
+          {"quantiles_0_to_1_by_0.01", s.quantiles}};
+}
+
+}  // namespace
+
+nlohmann::json to_json(const std::vector<Summary>& sums, const nlohmann::json& meta) {
+  nlohmann::json j = meta;
+  nlohmann::json rates, skew;
+  for (const Summary& s : sums) {
+    if (s.name.rfind("dE", 0) == 0) {
+      rates[s.name] = section(s);
+    } else {
+      j[s.name] = section(s);
+      if (s.name != "p_W_per_kg") skew[s.name] = s.m.skewness;
+    }
+  }
+  j["skewness"] = skew;
+  j["rates_W"] = rates;
+  return j;
+}
+
+}  // namespace millsim::measure

@@ -1,0 +1,111 @@
+#include "plots/gnuplot.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace millsim::plots {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Scratch {
+  fs::path dir;
+  Scratch() {
+    static int counter = 0;
+    dir = fs::temp_directory_path() / ("millsim-plot-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    fs::create_directories(dir);
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) out += (c == '"' ? '\'' : c);
+  return out + "\"";
+}
+
+void run(const Scratch& sc, const std::string& script, const std::string& png) {
+  const fs::path sp = sc.dir / "plot.gp", tmp = png + ".tmp.png";
+  std::ofstream(sp) << "set terminal pngcairo size 900,650 enhanced font 'DejaVu Sans,11'\nset output "
+                    << quote(tmp.string()) << "\n" << script;
+  const std::string cmd = "gnuplot " + quote(sp.string()) + " 2> " + quote((sc.dir / "err").string());
+  if (std::system(cmd.c_str()) != 0) {
+    std::ifstream e(sc.dir / "err");
+    std::string line;
+    std::getline(e, line);
+    throw std::runtime_error("gnuplot failed for " + png + ": " + line);
+  }
+  fs::rename(tmp, png);
+}
+
+}  // namespace
+
+void line_plot(const std::string& png, const std::string& title, const std::string& xlabel, const std::string& ylabel,
+               const std::vector<Curve>& curves, const std::vector<Marker>& markers) {
+  Scratch sc;
+  std::string script = "set title " + quote(title) + "\nset xlabel " + quote(xlabel) + "\nset ylabel " +
+                       quote(ylabel) + "\nset grid\nset key bottom right\n";
+  const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
+  for (std::size_t k = 0; k < markers.size(); ++k) {
+    const Marker& m = markers[k];
+    const std::string c = colours[k % 5];
+    script += "set object " + std::to_string(k + 1) + " rect from " + std::to_string(m.lo) + ", graph 0 to " +
+              std::to_string(m.hi) + ", graph 1 fc rgb '" + c + "' fs transparent solid 0.15 noborder behind\n";
+    script += "set arrow " + std::to_string(k + 1) + " from " + std::to_string(m.x) + ", graph 0 to " +
+              std::to_string(m.x) + ", graph 1 nohead dt 2 lc rgb '" + c + "'\n";
+  }
+  script += "plot ";
+  for (std::size_t k = 0; k < curves.size(); ++k) {
+    const fs::path data = sc.dir / ("c" + std::to_string(k) + ".dat");
+    std::ofstream d(data);
+    d.precision(10);
+    for (std::size_t i = 0; i < curves[k].x.size(); ++i) d << curves[k].x[i] << " " << curves[k].y[i] << "\n";
+    script += (k ? ", " : "") + quote(data.string()) + " using 1:2 with " + curves[k].style + " lc rgb '" +
+              colours[k % 5] + "' title " + quote(curves[k].title);
+  }
+  for (std::size_t k = 0; k < markers.size(); ++k)
+    script += ", keyentry with lines dt 2 lw 2 lc rgb '" + std::string(colours[k % 5]) + "' title " +
+              quote("mean and 95 % interval: " + markers[k].title);
+  script += "\n";
+  run(sc, script, png);
+}
+
+void heat_map(const std::string& png, const std::string& title, const std::string& cblabel, const Grid& g,
+              double circle_radius) {
+  Scratch sc;
+  const fs::path data = sc.dir / "grid.dat";
+  {
+    std::ofstream d(data);
+    const double dx = (g.x1 - g.x0) / g.nx, dy = (g.y1 - g.y0) / g.ny;
+    for (int j = 0; j < g.ny; ++j) {
+      for (int i = 0; i < g.nx; ++i) {
+        const double v = g.v[static_cast<std::size_t>(j) * g.nx + i];
+        d << g.x0 + (i + 0.5) * dx << " " << g.y0 + (j + 0.5) * dy << " ";
+        if (std::isnan(v))
+          d << "NaN\n";
+        else
+          d << v << "\n";
+      }
+      d << "\n";
+    }
+  }
+  std::string script = "set title " + quote(title) + "\nset xlabel 'x [m] (+x: lifted side)'\nset ylabel 'y [m]'\n" +
+                       "set size ratio -1\nset cblabel " + quote(cblabel) +
+                       "\nset palette defined (0 '#000030', 1 '#2050c0', 2 '#30b0a0', 3 '#f0e040', 4 '#ff4010')\n" +
+                       "set xrange [" + std::to_string(g.x0) + ":" + std::to_string(g.x1) + "]\nset yrange [" +
+                       std::to_string(g.y0) + ":" + std::to_string(g.y1) + "]\n";
+  if (circle_radius > 0)
+    script += "set object 1 circle at 0,0 size " + std::to_string(circle_radius) + " fs empty border lc rgb 'black' front\n";
+  script += "plot " + quote(data.string()) + " using 1:2:3 with image notitle\n";
+  run(sc, script, png);
+}
+
+}  // namespace millsim::plots

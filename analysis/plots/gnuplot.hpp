@@ -1,0 +1,34 @@
+#pragma once
+// PNG figures through gnuplot (Debian's gnuplot-nox, pngcairo terminal): the
+// data go to a temporary folder with a script, gnuplot draws, the PNG is renamed
+// into place when complete.
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace millsim::plots {
+
+struct Curve {
+  std::string title;
+  std::vector<double> x, y;
+  std::string style = "lines lw 2";
+};
+
+struct Marker {  // a vertical line (a mean) with a shaded band (its interval)
+  double x, lo, hi;
+  std::string title;
+};
+
+void line_plot(const std::string& png, const std::string& title, const std::string& xlabel, const std::string& ylabel,
+               const std::vector<Curve>& curves, const std::vector<Marker>& markers = {});
+
+struct Grid {
+  int nx = 0, ny = 0;
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  std::vector<double> v;  // nx * ny, row-major in y; NaN = no data
+};
+
+void heat_map(const std::string& png, const std::string& title, const std::string& cblabel, const Grid& g,
+              double circle_radius = 0);
+
+}  // namespace millsim::plots

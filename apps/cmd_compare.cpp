@@ -1,0 +1,195 @@
+// millsim compare A B [C ...] [--json OUT] [--plots DIR]
+// A and B: a run, a lab folder, a `measure` JSON, or FILE.json#section.
+// With more than two inputs, A is the reference (the lab) and the rest are runs:
+// the count of valid runs against the number of measurands, and the model order
+// (thesis Eq. 5.3, Fig. 4-22).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "commands.hpp"
+#include "core/error.hpp"
+#include "measure/measure_set.hpp"
+#include "plots/gnuplot.hpp"
+#include "stats/distributions.hpp"
+
+namespace millsim::apps {
+namespace {
+
+struct CompareArgs {
+  std::vector<std::string> inputs;
+  std::string json, plots;
+  measure::LoadOptions opt;
+};
+
+const char* kMoments[8][2] = {{"E_p", "mean"}, {"E_p", "sd"}, {"E_k", "mean"}, {"E_k", "sd"},
+                              {"E_r", "mean"}, {"E_r", "sd"}, {"p_W_per_kg", "mean"}, {"p_W_per_kg", "sd"}};
+
+struct Side {
+  double value;
+  double lo, hi;        // the interval used for decisions
+  bool correlated;      // whether it accounts for correlated samples
+  nlohmann::json thesis_ci, correlated_ci;
+};
+
+Side side(const nlohmann::json& s, const std::string& q, const std::string& name) {
+  Side r;
+  if (!s.contains(q) || !s.contains(q + "_ci95")) throw InputError(name + ": missing " + q + " or " + q + "_ci95");
+  r.value = s[q].get<double>();
+  r.thesis_ci = s[q + "_ci95"];
+  r.correlated = s.contains("correlated");
+  r.correlated_ci = r.correlated ? s["correlated"][q + "_ci95"] : nlohmann::json();
+  const nlohmann::json& use = r.correlated ? r.correlated_ci : r.thesis_ci;
+  r.lo = use[0].get<double>();
+  r.hi = use[1].get<double>();
+  return r;
+}
+
+nlohmann::json compare_pair(const measure::MeasureSet& A, const measure::MeasureSet& B) {
+  nlohmann::json out;
+  for (const auto& mq : kMoments) {
+    const std::string key = std::string(mq[0]) + "." + mq[1];
+    const Side a = side(A.summary[mq[0]], mq[1], A.label + ": " + mq[0]);
+    const Side b = side(B.summary[mq[0]], mq[1], B.label + ": " + mq[0]);
+    const double sa = (a.hi - a.lo) / (2 * 1.959964), sb = (b.hi - b.lo) / (2 * 1.959964);
+    nlohmann::json e;
+    e["a"] = {{"value", a.value}, {"ci95", a.thesis_ci}};
+    e["b"] = {{"value", b.value}, {"ci95", b.thesis_ci}};
+    if (a.correlated) e["a"]["ci95_correlated"] = a.correlated_ci;
+    if (b.correlated) e["b"]["ci95_correlated"] = b.correlated_ci;
+    e["overlap"] = a.lo <= b.hi && b.lo <= a.hi;
+    e["decided_on"] = std::string(a.correlated ? "correlated" : "independent") + " / " +
+                      (b.correlated ? "correlated" : "independent");
+    e["standardized_difference"] = (a.value - b.value) / std::sqrt(sa * sa + sb * sb);
+    out[key] = e;
+  }
+  for (const char* k : {"E_p", "E_k", "E_r", "p_W_per_kg"}) {
+    nlohmann::json d;
+    if (A.samples.count(k) && B.samples.count(k)) {
+      const auto ks = stats::ks_two_sample(A.samples.at(k), B.samples.at(k));
+      d = {{"ks_d", ks.d}, {"ks_p", ks.p_value}, {"wasserstein", stats::wasserstein1(A.samples.at(k), B.samples.at(k))},
+           {"from", "samples"}};
+    } else if (A.summary[k].contains("quantiles_0_to_1_by_0.01") && B.summary[k].contains("quantiles_0_to_1_by_0.01")) {
+      const auto qa = A.summary[k]["quantiles_0_to_1_by_0.01"].get<std::vector<double>>();
+      const auto qb = B.summary[k]["quantiles_0_to_1_by_0.01"].get<std::vector<double>>();
+      d = {{"wasserstein", stats::wasserstein1(qa, qb)}, {"from", "101 quantiles"}};
+    } else {
+      continue;  // a published table has no distribution
+    }
+    out["distance." + std::string(k)] = d;
+  }
+  return out;
+}
+
+int compare_main(CompareArgs& a) {
+  if (a.inputs.size() < 2) throw InputError("compare: needs two inputs (A B) or a reference and runs");
+  std::vector<measure::MeasureSet> sets;
+  for (const auto& in : a.inputs) sets.push_back(measure::load_measure_set(in, a.opt));
+  nlohmann::json result;
+  if (sets.size() == 2) {
+    result = compare_pair(sets[0], sets[1]);
+    std::printf("%-18s %12s %-22s %12s %-22s %8s %8s\n", "moment", "A", "95% A", "B", "95% B", "overlap", "z");
+    for (const auto& mq : kMoments) {
+      const std::string key = std::string(mq[0]) + "." + mq[1];
+      const auto& e = result[key];
+      auto iv = [](const nlohmann::json& s) {
+        const auto& c = s.contains("ci95_correlated") ? s["ci95_correlated"] : s["ci95"];
+        char b[64];
+        std::snprintf(b, sizeof b, "[%.4g, %.4g]", c[0].get<double>(), c[1].get<double>());
+        return std::string(b);
+      };
+      std::printf("%-18s %12.5g %-22s %12.5g %-22s %8s %8.2f\n", key.c_str(), e["a"]["value"].get<double>(),
+                  iv(e["a"]).c_str(), e["b"]["value"].get<double>(), iv(e["b"]).c_str(),
+                  e["overlap"].get<bool>() ? "yes" : "no", e["standardized_difference"].get<double>());
+    }
+    for (const char* k : {"E_p", "E_k", "E_r", "p_W_per_kg"})
+      if (result.contains("distance." + std::string(k))) {
+        const auto& d = result["distance." + std::string(k)];
+        std::printf("%-18s Wasserstein %.4g%s\n", k, d["wasserstein"].get<double>(),
+                    d.contains("ks_d") ? (" KS D " + std::to_string(d["ks_d"].get<double>())).c_str() : "");
+      }
+  } else {
+    // Valid runs: every one of the first k moments overlaps the reference's.
+    std::vector<int> valid(9, 0);
+    nlohmann::json runs = nlohmann::json::array();
+    for (std::size_t r = 1; r < sets.size(); ++r) {
+      const nlohmann::json c = compare_pair(sets[0], sets[r]);
+      int k = 0;
+      while (k < 8 && c[std::string(kMoments[k][0]) + "." + kMoments[k][1]]["overlap"].get<bool>()) ++k;
+      for (int j = 1; j <= k; ++j) ++valid[j];
+      runs.push_back({{"input", sets[r].label}, {"consecutive_overlaps", k}, {"comparison", c}});
+    }
+    int order = 0;
+    for (int j = 1; j <= 8; ++j)
+      if (valid[j] > 0) order = j;
+    std::printf("%-12s %s\n", "measurands", "valid runs");
+    for (int j = 1; j <= 8; ++j) std::printf("%-12d %d of %zu\n", j, valid[j], sets.size() - 1);
+    std::printf("model order: %d\n", order);
+    result = {{"reference", sets[0].label},
+              {"measurand_order", nlohmann::json::array()},
+              {"valid_runs", std::vector<int>(valid.begin() + 1, valid.end())},
+              {"model_order", order},
+              {"runs", runs}};
+    for (const auto& mq : kMoments) result["measurand_order"].push_back(std::string(mq[0]) + "." + mq[1]);
+    if (!a.plots.empty()) {
+      std::filesystem::create_directories(a.plots);
+      plots::Curve c{"valid runs", {}, {}, "linespoints lw 2 pt 7"};
+      for (int j = 1; j <= 8; ++j) {
+        c.x.push_back(j);
+        c.y.push_back(valid[j]);
+      }
+      plots::line_plot(a.plots + "/model_order.png", "Valid runs against the number of measurands", "measurands",
+                       "valid runs", {c});
+    }
+  }
+  if (sets.size() == 2 && !a.plots.empty()) {
+    std::filesystem::create_directories(a.plots);
+    for (const char* k : {"E_p", "E_k", "E_r"}) {
+      std::vector<plots::Curve> curves;
+      std::vector<plots::Marker> marks;
+      for (const auto& s : sets) {
+        if (!s.samples.count(k)) continue;
+        std::vector<double> x = s.samples.at(k);
+        std::sort(x.begin(), x.end());
+        plots::Curve c{s.label, {}, {}};
+        const std::size_t step = std::max<std::size_t>(1, x.size() / 2000);
+        for (std::size_t i = 0; i < x.size(); i += step) {
+          c.x.push_back(x[i]);
+          c.y.push_back(static_cast<double>(i + 1) / x.size());
+        }
+        curves.push_back(c);
+      }
+      for (const auto& s : sets) {
+        const auto& j = s.summary[k];
+        const auto& ci = j.contains("correlated") ? j["correlated"]["mean_ci95"] : j["mean_ci95"];
+        marks.push_back({j["mean"].get<double>(), ci[0].get<double>(), ci[1].get<double>(), s.label});
+      }
+      if (!curves.empty())
+        plots::line_plot(a.plots + "/cdf_" + std::string(k) + ".png", std::string("CDF of ") + k + ": A and B",
+                         std::string(k) + " [J]", "F", curves, marks);
+    }
+  }
+  if (!a.json.empty()) {
+    {
+      std::ofstream out(a.json + ".tmp");
+      out << result.dump(2) << "\n";
+    }
+    std::filesystem::rename(a.json + ".tmp", a.json);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app) {
+  auto a = std::make_shared<CompareArgs>();
+  CLI::App* cmd = app.add_subcommand("compare", "Compare measurand sets: runs, lab folders, measure JSON, FILE#section");
+  cmd->add_option("inputs", a->inputs, "A B, or a reference followed by runs (model order)")->required();
+  cmd->add_option("--json", a->json, "Write the comparison as JSON");
+  cmd->add_option("--plots", a->plots, "Folder for PNG figures");
+  cmd->add_option("--body", a->opt.body, "Instrumented body in runs (default: the first)");
+  cmd->callback([a] { compare_main(*a); });
+}
+
+}  // namespace millsim::apps
