@@ -69,11 +69,11 @@ void line_plot(const std::string& png, const std::string& title, const std::stri
     d.precision(10);
     for (std::size_t i = 0; i < curves[k].x.size(); ++i) d << curves[k].x[i] << " " << curves[k].y[i] << "\n";
     script += (k ? ", " : "") + quote(data.string()) + " using 1:2 with " + curves[k].style + " lc rgb '" +
-              colours[k % 5] + "' title " + quote(curves[k].title);
+              colours[k % 5] + "' title " + quote(curves[k].title) + " noenhanced";
   }
   for (std::size_t k = 0; k < markers.size(); ++k)
     script += ", keyentry with lines dt 2 lw 2 lc rgb '" + std::string(colours[k % 5]) + "' title " +
-              quote("mean and 95 % interval: " + markers[k].title);
+              quote("mean and 95 % interval: " + markers[k].title) + " noenhanced";
   script += "\n";
   run(sc, script, png);
 }
