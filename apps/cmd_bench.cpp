@@ -24,6 +24,7 @@ struct BenchArgs {
   std::vector<int> balls = {500, 1500, 5000, 20000};
   double settle = 1.0, warm = 0.3;
   long steps = 2000;
+  bool bullet = true;
   std::string json;
 };
 
@@ -84,6 +85,10 @@ int bench(const BenchArgs& a) {
   std::vector<Figure> figs;
   figs.push_back(measure("lab-2d", load_scene(a.scenes + "/lab-2d.toml"), a));
   figs.push_back(measure("lab-3d", load_scene(a.scenes + "/lab-3d.toml"), a));
+  if (a.bullet) {  // the same scene through Bullet's generic pipeline, as a baseline in the same run
+    figs.push_back(measure("lab-2d (bullet)", load_scene(a.scenes + "/lab-2d.toml", {"simulation.collision=\"bullet\""}), a));
+    figs.push_back(measure("lab-3d (bullet)", load_scene(a.scenes + "/lab-3d.toml", {"simulation.collision=\"bullet\""}), a));
+  }
   for (int n : a.balls) figs.push_back(measure("lab-3d x" + std::to_string(n), longer_lab3d(a.scenes + "/lab-3d.toml", n), a));
   if (!a.json.empty()) {
     std::ofstream out(a.json + ".tmp");
@@ -112,6 +117,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--balls", a->balls, "Ball counts for the scaling cases (lab-3d lengthened)");
   cmd->add_option("--settle", a->settle, "Untimed settling before timing [s]");
   cmd->add_option("--json", a->json, "Also write the figures as JSON");
+  cmd->add_flag("!--no-bullet", a->bullet, "Skip the Bullet-backend baselines");
   cmd->callback([a] { bench(*a); });
 }
 

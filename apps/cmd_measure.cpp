@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "measure/measure_set.hpp"
 #include "measure/spatial_map.hpp"
+#include "measure/spectrum.hpp"
 #include "plots/gnuplot.hpp"
 #include "stats/distributions.hpp"
 
@@ -83,6 +84,16 @@ int measure_main(MeasureArgs& a) {
     plots::heat_map(a.plots + "/map_E_k.png", "Mean translational kinetic energy (" + label + ")", "E_k [J]", maps.e_k, R);
     plots::heat_map(a.plots + "/map_E_r.png", "Mean rotational kinetic energy (" + label + ")", "E_r [J]", maps.e_r, R);
     plots::heat_map(a.plots + "/map_E_p.png", "Mean potential energy (" + label + ")", "E_p [J]", maps.e_p, R);
+    if (set.summary["kind"] == "run" && !set.summary["drive_torque_spectrum"].contains("error")) {
+      const measure::Spectrum sp = measure::torque_spectrum(a.input, set.summary["window_s"][0].get<double>());
+      plots::Curve c{"drive torque", {}, {}, "lines lw 1.5"};
+      for (std::size_t k = 1; k < sp.f_over_fmill.size() && sp.f_over_fmill[k] <= 3.0 * std::max(sp.lifters, 2); ++k) {
+        c.x.push_back(sp.f_over_fmill[k]);
+        c.y.push_back(sp.amplitude[k]);
+      }
+      plots::line_plot(a.plots + "/spectrum_torque.png", "Drive torque spectrum (peaks expected at 1, 2 and the lifter count)",
+                       "f / f_{mill}", "amplitude [N m]", {c});
+    }
   }
   return 0;
 }

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   millsim::apps::add_mill_mesh_command(app);
   millsim::apps::add_measure_command(app);
   millsim::apps::add_compare_command(app);
+  millsim::apps::add_export_lab_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -109,6 +109,17 @@ TEST(Measurands, MeasureAndCompareOnARun) {
   EXPECT_TRUE(s["E_k.mean"]["overlap"].get<bool>());
   EXPECT_NEAR(s["E_k.mean"]["standardized_difference"].get<double>(), 0.0, 1e-9);
   EXPECT_NEAR(s["distance.E_k"]["wasserstein"].get<double>(), 0.0, 1e-12);
+  // One code path: the run exported as a lab folder measures the same, to the last digit.
+  const std::string lab = (dir / "lab").string();
+  ASSERT_EQ(std::system((bin + " export-lab " + run + " --out " + lab + " > /dev/null").c_str()), 0);
+  ASSERT_EQ(std::system((bin + " measure " + lab + " --from 3 --json " + (dir / "l.json").string() + " > /dev/null").c_str()), 0);
+  nlohmann::json l;
+  std::ifstream(dir / "l.json") >> l;
+  for (const char* k : {"E_p", "E_k", "E_r", "p_W_per_kg"}) {
+    EXPECT_EQ(l[k]["mean"].get<double>(), j[k]["mean"].get<double>()) << k;
+    EXPECT_EQ(l[k]["sd"].get<double>(), j[k]["sd"].get<double>()) << k;
+    EXPECT_EQ(l[k]["correlated"]["mean_ci95"], j[k]["correlated"]["mean_ci95"]) << k;
+  }
   // Bad input: a run without the body.
   EXPECT_NE(std::system((bin + " measure " + run + " --body nobody > /dev/null 2>&1").c_str()), 0);
   fs::remove_all(dir);

@@ -7,6 +7,7 @@
 #include "io/h5file.hpp"
 #include "lab/lab_import.hpp"
 #include "measure/run_reader.hpp"
+#include "measure/spectrum.hpp"
 #include "measure/summary.hpp"
 
 namespace millsim::measure {
@@ -63,6 +64,13 @@ MeasureSet load_measure_set(const std::string& spec, const LoadOptions& opt) {
     set.samples[m.name] = m.x;
   }
   set.summary = to_json(sums, meta);
+  if (meta["kind"] == "run") {
+    try {
+      set.summary["drive_torque_spectrum"] = to_json(torque_spectrum(file, mo.from));
+    } catch (const InputError& e) {
+      set.summary["drive_torque_spectrum"] = {{"error", e.what()}};
+    }
+  }
   return set;
 }
 

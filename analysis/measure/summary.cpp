@@ -1,11 +1,15 @@
 #include "measure/summary.hpp"
 
+#include <cmath>
+
 #include "stats/distributions.hpp"
+#include "stats/entropy.hpp"
 
 namespace millsim::measure {
 
 Summary summarize(const Samples& s, std::uint64_t seed) {
   Summary r;
+  r.samples = &s.x;
   r.name = s.name;
   r.unit = s.unit;
   r.m = stats::moments(s.x);
@@ -50,6 +54,24 @@ nlohmann::json section(const Summary& s) {
           {"quantiles_0_to_1_by_0.01", s.quantiles}};
 }
 
+// Thesis section 5.2: S_N/k against the bin number N, its quadratic fit and maximum.
+nlohmann::json entropy(const std::vector<double>& x) {
+  const std::vector<std::size_t> bins = {5, 10, 20, 30, 40, 60, 80, 100, 150, 200};
+  try {
+    const stats::EntropyFit fit = stats::entropy_vs_bins(x, bins);
+    nlohmann::json curve = nlohmann::json::array();
+    for (const auto& p : fit.curve) curve.push_back({p.bins, p.entropy});
+    return {{"bins_and_S_N", curve},
+            {"fit_c0_c1_c2", fit.coeffs},
+            {"bins_at_max", std::isnan(fit.bins_at_max) ? nlohmann::json() : nlohmann::json(fit.bins_at_max)},
+            {"max_entropy", std::isnan(fit.max_entropy) ? nlohmann::json() : nlohmann::json(fit.max_entropy)},
+            {"extrapolated", fit.extrapolated},
+            {"note", fit.note}};
+  } catch (const std::exception& e) {
+    return {{"error", e.what()}};
+  }
+}
+
 }  // namespace
 
 nlohmann::json to_json(const std::vector<Summary>& sums, const nlohmann::json& meta) {
@@ -60,6 +82,7 @@ nlohmann::json to_json(const std::vector<Summary>& sums, const nlohmann::json& m
       rates[s.name] = section(s);
     } else {
       j[s.name] = section(s);
+      if (s.name != "p_W_per_kg" && s.samples) j[s.name]["entropy"] = entropy(*s.samples);
       if (s.name != "p_W_per_kg") skew[s.name] = s.m.skewness;
     }
   }

@@ -19,6 +19,7 @@ struct Summary {
   stats::Interval mean_ci_ess, sd_ci_ess;      // effective sample size
   stats::BootstrapResult boot;                 // block bootstrap
   std::vector<double> quantiles;               // at 0, 0.01, ..., 1
+  const std::vector<double>* samples = nullptr; // the measurand's samples (for the entropy), not owned
 };
 
 Summary summarize(const Samples& s, std::uint64_t seed);

@@ -1,0 +1,69 @@
+#include "lab/lab_export.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+
+namespace millsim::lab {
+namespace fs = std::filesystem;
+
+namespace {
+
+// %.17g: doubles survive the round trip exactly.
+void write3(const fs::path& p, const char* header, const measure::TimeSeries3& s, int width) {
+  std::FILE* f = std::fopen(p.c_str(), "w");
+  if (!f) throw std::runtime_error(p.string() + ": cannot write");
+  std::fprintf(f, "%s\n", header);
+  for (std::size_t k = 0; k < s.t.size(); ++k) {
+    std::fprintf(f, "%.17g", s.t[k]);
+    for (int j = 0; j < width; ++j) std::fprintf(f, ",%.17g", s.v[k][j]);
+    std::fprintf(f, "\n");
+  }
+  std::fclose(f);
+}
+
+}  // namespace
+
+void export_lab(const measure::BodySeries& b, const std::string& folder) {
+  const fs::path tmp = folder + ".tmp-" + std::to_string(::getpid());
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  {
+    std::FILE* f = std::fopen((tmp / "meta.toml").c_str(), "w");
+    if (!f) throw std::runtime_error((tmp / "meta.toml").string() + ": cannot write");
+    std::fprintf(f, "# exported by millsim from %s\nbody = \"%s\"\nmass = %.17g\ninertia = [", b.source.c_str(),
+                 b.body.c_str(), b.mass);
+    for (int r = 0; r < 3; ++r)
+      std::fprintf(f, "%s[%.17g, %.17g, %.17g]", r ? ", " : "", b.inertia(r, 0), b.inertia(r, 1), b.inertia(r, 2));
+    std::fprintf(f, "]\nmill_radius = %.17g\nmill_speed_percent = %.17g\nlifters = %d\ncamera_rate = %.17g\n",
+                 b.mill_radius, b.mill_speed_percent, b.lifters, b.camera_rate);
+    std::fclose(f);
+  }
+  write3(tmp / "gyro.csv", "t,wx,wy,wz", b.gyro, 3);
+  write3(tmp / "track.csv", "t,x,y", b.track, 2);
+  if (b.accel_1 && b.accel_2) {
+    std::FILE* f = std::fopen((tmp / "accel.csv").c_str(), "w");
+    std::fprintf(f, "t,ax1,ay1,az1,ax2,ay2,az2\n");
+    for (std::size_t k = 0; k < b.accel_1->t.size(); ++k) {
+      const Vec3 &a = b.accel_1->v[k], &c = b.accel_2->v[k];
+      std::fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", b.accel_1->t[k], a.x(), a.y(), a.z(), c.x(), c.y(),
+                   c.z());
+    }
+    std::fclose(f);
+  }
+  if (b.temperature && b.temperature_t) {
+    std::FILE* f = std::fopen((tmp / "temperature.csv").c_str(), "w");
+    std::fprintf(f, "t,T\n");
+    for (std::size_t k = 0; k < b.temperature->size(); ++k)
+      std::fprintf(f, "%.17g,%.17g\n", (*b.temperature_t)[k], (*b.temperature)[k]);
+    std::fclose(f);
+  }
+  fs::remove_all(folder);
+  fs::rename(tmp, folder);
+}
+
+}  // namespace millsim::lab

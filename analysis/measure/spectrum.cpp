@@ -1,0 +1,64 @@
+#include "measure/spectrum.hpp"
+
+#include <fftw3.h>
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "io/h5file.hpp"
+
+namespace millsim::measure {
+
+Spectrum torque_spectrum(const std::string& run, double from) {
+  io::H5Reader f(run);
+  const std::vector<double> t = f.read("/time"), tau = f.read("/mill/torque");
+  Spectrum s;
+  s.f_mill = f.attr_double("/mill", "omega_steady") / (2 * M_PI);
+  s.lifters = static_cast<int>(f.attr_int("/mill", "lifters"));
+  std::vector<double> x;
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (t[k] >= from) x.push_back(tau[k]);
+  if (x.size() < 64 || s.f_mill <= 0) throw InputError(run + ": too little driven time for a torque spectrum");
+  const double dt = (t.back() - t.front()) / (t.size() - 1);
+  const std::size_t n = x.size();
+  double mean = 0;
+  for (double v : x) mean += v / n;
+  double wsum = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double w = 0.5 - 0.5 * std::cos(2 * M_PI * k / (n - 1));
+    x[k] = (x[k] - mean) * w;
+    wsum += w;
+  }
+  std::vector<fftw_complex> out(n / 2 + 1);
+  fftw_plan plan = fftw_plan_dft_r2c_1d(static_cast<int>(n), x.data(), out.data(), FFTW_ESTIMATE);
+  fftw_execute(plan);
+  fftw_destroy_plan(plan);
+  for (std::size_t k = 0; k <= n / 2; ++k) {
+    const double f_hz = k / (n * dt);
+    s.f_over_fmill.push_back(f_hz / s.f_mill);
+    s.amplitude.push_back(2 * std::hypot(out[k][0], out[k][1]) / wsum);
+  }
+  auto peak = [&](double h) {
+    double best = 0;
+    for (std::size_t k = 1; k < s.f_over_fmill.size(); ++k)
+      if (std::abs(s.f_over_fmill[k] - h) <= 0.1 * h) best = std::max(best, s.amplitude[k]);
+    return best;
+  };
+  s.a1 = peak(1);
+  s.a2 = peak(2);
+  s.a_lifters = s.lifters > 0 ? peak(s.lifters) : 0;
+  return s;
+}
+
+nlohmann::json to_json(const Spectrum& s) {
+  return {{"f_mill_Hz", s.f_mill},
+          {"resolution_f_over_fmill", s.f_over_fmill.size() > 1 ? s.f_over_fmill[1] : 0.0},
+          {"amplitude_at_1_Nm", s.a1},
+          {"amplitude_at_2_Nm", s.a2},
+          {"amplitude_at_lifters_Nm", s.a_lifters},
+          {"lifters", s.lifters},
+          {"ratio_2_to_1", s.a1 > 0 ? s.a2 / s.a1 : 0.0},
+          {"ratio_lifters_to_1", s.a1 > 0 ? s.a_lifters / s.a1 : 0.0}};
+}
+
+}  // namespace millsim::measure

@@ -1,0 +1,25 @@
+#pragma once
+// The spectrum of the mill's drive torque (thesis section 5.1: the shell-force
+// spectrum against the microphone's, with peaks at f/f_mill = 1, 2 and the lifter
+// count), as candidate measurands: the amplitudes there and their ratios.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace millsim::measure {
+
+struct Spectrum {
+  double f_mill = 0;                    // Hz
+  std::vector<double> f_over_fmill, amplitude;  // one-sided amplitude spectrum, N m
+  double a1 = 0, a2 = 0, a_lifters = 0; // peak amplitudes near 1, 2 and L x f_mill
+  int lifters = 0;
+};
+
+// Reads /time, /mill/torque and /mill attributes from a run; uses t >= from.
+// Mean removed, Hann window, FFTW; peaks are the largest bin within +-10 % of each harmonic.
+Spectrum torque_spectrum(const std::string& run, double from);
+
+nlohmann::json to_json(const Spectrum& s);
+
+}  // namespace millsim::measure

@@ -1,0 +1,28 @@
+// millsim export-lab RUN.h5 --out DIR [--body NAME]: a run's virtual instruments
+// as a lab folder (docs/lab-data-format.md).
+#include <cstdio>
+
+#include "commands.hpp"
+#include "lab/lab_export.hpp"
+#include "measure/run_reader.hpp"
+
+namespace millsim::apps {
+
+void add_export_lab_command(CLI::App& app) {
+  struct Args {
+    std::string run, out, body;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("export-lab", "Write a run's virtual instruments as a lab-data folder");
+  cmd->add_option("run", a->run, "Run file (RUN.h5)")->required();
+  cmd->add_option("--out", a->out, "Folder to write (replaced when complete)")->required();
+  cmd->add_option("--body", a->body, "Instrumented body (default: the first)");
+  cmd->callback([a] {
+    const measure::BodySeries b = measure::read_run(a->run, a->body);
+    lab::export_lab(b, a->out);
+    std::printf("millsim export-lab: %s (%s) -> %s: %zu gyro, %zu camera samples\n", a->run.c_str(), b.body.c_str(),
+                a->out.c_str(), b.gyro.t.size(), b.track.t.size());
+  });
+}
+
+}  // namespace millsim::apps
