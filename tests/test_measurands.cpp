@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lab/lab_import.hpp"
 #include "measure/measurands.hpp"
 
 namespace millsim::measure {
@@ -65,6 +66,32 @@ TEST(Measurands, EnergiesOfAKnownMotion) {
   // The window drops what is outside it.
   const auto late = compute_measurands(b, MeasureOptions{50, 1e300, 9.81, true});
   EXPECT_EQ(get(late, "E_p").x.size(), 1501u);
+}
+
+TEST(Measurands, HandMadeLabFilesGiveKnownEnergiesTo1e9) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("millsim_handmade_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "meta.toml") << "body = \"disk\"\nmass = 0.5\ninertia = [[0.002, 0, 0], [0, 0.001, 0], [0, 0, 0.002]]\n"
+                                      "mill_radius = 0.762\nmill_speed_percent = 38\nlifters = 12\ncamera_rate = 30\n";
+  {
+    std::ofstream g(dir / "gyro.csv");
+    g << "t,wx,wy,wz\n";
+    for (int k = 0; k <= 1000; ++k) g << k * 0.001 << ",1,2,0\n";  // E_r = 1/2 (0.002 + 0.004) = 0.003 J
+    std::ofstream t(dir / "track.csv");
+    t << "t,x,y\n";
+    for (int k = 0; k <= 30; ++k) t << k / 30.0 << "," << 0.1 + 0.3 * k / 30.0 << "," << -0.5 + 0.4 * k / 30.0 << "\n";
+  }
+  const BodySeries b = lab::import_lab(dir.string());
+  const auto m = compute_measurands(b, MeasureOptions{});
+  const double ek = 0.5 * 0.5 * (0.3 * 0.3 + 0.4 * 0.4);  // |v| = 0.5 m/s
+  for (double e : get(m, "E_k").x) EXPECT_NEAR(e, ek, 1e-9);
+  for (double e : get(m, "E_r").x) EXPECT_NEAR(e, 0.003, 1e-9);
+  EXPECT_NEAR(get(m, "E_p").x.front(), 0.5 * 9.81 * (-0.5 + 0.762), 1e-9);
+  EXPECT_NEAR(get(m, "E_p").x.back(), 0.5 * 9.81 * (-0.1 + 0.762), 1e-9);
+  EXPECT_NEAR(get(m, "dEp_dt").x.front(), 0.5 * 9.81 * 0.4, 1e-6);  // m g v_y
+  EXPECT_NEAR(get(m, "p_W_per_kg").x.front(), 9.81 * 0.1 * 0.38 * std::sqrt(9.81 / 0.762), 1e-9);
+  fs::remove_all(dir);
 }
 
 TEST(Measurands, MeasureAndCompareOnARun) {
