@@ -79,6 +79,8 @@ TEST(Measurands, HandMadeLabFilesGiveKnownEnergiesTo1e9) {
     g << "t,wx,wy,wz\n";
     for (int k = 0; k <= 1000; ++k) g << k * 0.001 << ",1,2,0\n";  // E_r = 1/2 (0.002 + 0.004) = 0.003 J
     std::ofstream t(dir / "track.csv");
+    t.precision(17);
+    g.precision(17);
     t << "t,x,y\n";
     for (int k = 0; k <= 30; ++k) t << k / 30.0 << "," << 0.1 + 0.3 * k / 30.0 << "," << -0.5 + 0.4 * k / 30.0 << "\n";
   }
