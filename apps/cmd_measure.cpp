@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "measure/measure_set.hpp"
+#include "measure/charge_motion.hpp"
 #include "measure/spatial_map.hpp"
 #include "measure/spectrum.hpp"
 #include "plots/gnuplot.hpp"
@@ -84,6 +85,12 @@ int measure_main(MeasureArgs& a) {
     plots::heat_map(a.plots + "/map_E_k.png", "Mean translational kinetic energy (" + label + ")", "E_k [J]", maps.e_k, R);
     plots::heat_map(a.plots + "/map_E_r.png", "Mean rotational kinetic energy (" + label + ")", "E_r [J]", maps.e_r, R);
     plots::heat_map(a.plots + "/map_E_p.png", "Mean potential energy (" + label + ")", "E_p [J]", maps.e_p, R);
+    if (set.summary["kind"] == "run" && !set.summary["charge_motion"].contains("error")) {
+      const measure::ChargeMotion cm = measure::charge_motion(a.input, set.summary["window_s"][0].get<double>());
+      plots::heat_map(a.plots + "/charge_mean_speed.png", "Charge: time-averaged speed (eye = centre of circulation)",
+                      "|<v>| [m/s]", cm.mean_speed, R);
+      plots::heat_map(a.plots + "/charge_occupancy.png", "Charge: mean bodies per bin", "bodies", cm.occupancy, R);
+    }
     if (set.summary["kind"] == "run" && !set.summary["drive_torque_spectrum"].contains("error")) {
       const measure::Spectrum sp = measure::torque_spectrum(a.input, set.summary["window_s"][0].get<double>());
       plots::Curve c{"drive torque", {}, {}, "lines lw 1.5"};

@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "io/h5file.hpp"
 #include "lab/lab_import.hpp"
+#include "measure/charge_motion.hpp"
 #include "measure/run_reader.hpp"
 #include "measure/spectrum.hpp"
 #include "measure/summary.hpp"
@@ -69,6 +70,11 @@ MeasureSet load_measure_set(const std::string& spec, const LoadOptions& opt) {
       set.summary["drive_torque_spectrum"] = to_json(torque_spectrum(file, mo.from));
     } catch (const InputError& e) {
       set.summary["drive_torque_spectrum"] = {{"error", e.what()}};
+    }
+    try {
+      set.summary["charge_motion"] = to_json(charge_motion(file, mo.from));
+    } catch (const InputError& e) {
+      set.summary["charge_motion"] = {{"error", e.what()}};
     }
   }
   return set;

@@ -20,23 +20,32 @@ Spectrum torque_spectrum(const std::string& run, double from) {
     if (t[k] >= from) x.push_back(tau[k]);
   if (x.size() < 64 || s.f_mill <= 0) throw InputError(run + ": too little driven time for a torque spectrum");
   const double dt = (t.back() - t.front()) / (t.size() - 1);
-  const std::size_t n = x.size();
-  double mean = 0;
-  for (double v : x) mean += v / n;
+  // Welch: Hann-windowed segments of 8 mill revolutions, half overlapping, periodograms
+  // averaged -- a raw periodogram of a granular torque is too noisy to show its peaks.
+  const std::size_t seg = std::min<std::size_t>(x.size(), static_cast<std::size_t>(8.0 / (s.f_mill * dt)));
+  if (seg < 64) throw InputError(run + ": the output rate is too low for a torque spectrum");
+  std::vector<double> w(seg), buf(seg), power(seg / 2 + 1, 0.0);
   double wsum = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double w = 0.5 - 0.5 * std::cos(2 * M_PI * k / (n - 1));
-    x[k] = (x[k] - mean) * w;
-    wsum += w;
+  for (std::size_t k = 0; k < seg; ++k) {
+    w[k] = 0.5 - 0.5 * std::cos(2 * M_PI * k / (seg - 1));
+    wsum += w[k];
   }
-  std::vector<fftw_complex> out(n / 2 + 1);
-  fftw_plan plan = fftw_plan_dft_r2c_1d(static_cast<int>(n), x.data(), out.data(), FFTW_ESTIMATE);
-  fftw_execute(plan);
+  std::vector<fftw_complex> out(seg / 2 + 1);
+  fftw_plan plan = fftw_plan_dft_r2c_1d(static_cast<int>(seg), buf.data(), out.data(), FFTW_ESTIMATE);
+  int segments = 0;
+  for (std::size_t start = 0; start + seg <= x.size(); start += seg / 2) {
+    double mean = 0;
+    for (std::size_t k = 0; k < seg; ++k) mean += x[start + k] / seg;
+    for (std::size_t k = 0; k < seg; ++k) buf[k] = (x[start + k] - mean) * w[k];
+    fftw_execute(plan);
+    for (std::size_t k = 0; k <= seg / 2; ++k) power[k] += out[k][0] * out[k][0] + out[k][1] * out[k][1];
+    ++segments;
+  }
   fftw_destroy_plan(plan);
-  for (std::size_t k = 0; k <= n / 2; ++k) {
-    const double f_hz = k / (n * dt);
-    s.f_over_fmill.push_back(f_hz / s.f_mill);
-    s.amplitude.push_back(2 * std::hypot(out[k][0], out[k][1]) / wsum);
+  s.segments = segments;
+  for (std::size_t k = 0; k <= seg / 2; ++k) {
+    s.f_over_fmill.push_back(k / (seg * dt) / s.f_mill);
+    s.amplitude.push_back(2 * std::sqrt(power[k] / segments) / wsum);  // rms amplitude per bin
   }
   auto peak = [&](double h) {
     double best = 0;
@@ -57,6 +66,7 @@ nlohmann::json to_json(const Spectrum& s) {
           {"amplitude_at_2_Nm", s.a2},
           {"amplitude_at_lifters_Nm", s.a_lifters},
           {"lifters", s.lifters},
+          {"welch_segments", s.segments},
           {"ratio_2_to_1", s.a1 > 0 ? s.a2 / s.a1 : 0.0},
           {"ratio_lifters_to_1", s.a1 > 0 ? s.a_lifters / s.a1 : 0.0}};
 }

@@ -14,10 +14,12 @@ struct Spectrum {
   std::vector<double> f_over_fmill, amplitude;  // one-sided amplitude spectrum, N m
   double a1 = 0, a2 = 0, a_lifters = 0; // peak amplitudes near 1, 2 and L x f_mill
   int lifters = 0;
+  int segments = 0;                     // Welch segments averaged
 };
 
 // Reads /time, /mill/torque and /mill attributes from a run; uses t >= from.
-// Mean removed, Hann window, FFTW; peaks are the largest bin within +-10 % of each harmonic.
+// Welch (8-revolution Hann segments, half overlap) with FFTW; peaks are the largest
+// bin within +-10 % of each harmonic.
 Spectrum torque_spectrum(const std::string& run, double from);
 
 nlohmann::json to_json(const Spectrum& s);
