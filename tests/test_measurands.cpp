@@ -119,6 +119,14 @@ TEST(Measurands, MeasureAndCompareOnARun) {
     EXPECT_LT(s["correlated"]["n_eff"].get<double>(), s["n"].get<double>()) << k;
   }
   EXPECT_GT(j["E_p"]["mean"].get<double>(), 0.0);
+  // The charge's motion: the bed reaches from a toe on the falling side to a shoulder
+  // on the lifted side, and turns about a point inside the mill, low on the lifted side.
+  const auto& cm = j["charge_motion"];
+  EXPECT_LT(cm["toe_deg"].get<double>(), 0.0);
+  EXPECT_GT(cm["shoulder_deg"].get<double>(), 20.0);
+  EXPECT_GT(cm["centre_of_circulation_m"][0].get<double>(), 0.0);
+  EXPECT_LT(cm["centre_of_circulation_m"][1].get<double>(), 0.0);
+  EXPECT_GT(j["drive_torque_spectrum"]["f_mill_Hz"].get<double>(), 0.0);
   for (const char* png : {"cdf_E_k.png", "cdf_E_r.png", "cdf_E_p.png", "map_occupancy.png", "map_E_k.png"})
     EXPECT_GT(fs::file_size(dir / "p" / png), 10000u) << png;
   // Against a published table and against itself.
