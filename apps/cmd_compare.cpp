@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "measure/json_file.hpp"
 #include "measure/measure_set.hpp"
 #include "plots/gnuplot.hpp"
 #include "stats/distributions.hpp"
@@ -149,16 +150,7 @@ int compare_main(CompareArgs& a) {
       std::vector<plots::Curve> curves;
       std::vector<plots::Marker> marks;
       for (const auto& s : sets) {
-        if (!s.samples.count(k)) continue;
-        std::vector<double> x = s.samples.at(k);
-        std::sort(x.begin(), x.end());
-        plots::Curve c{s.label, {}, {}};
-        const std::size_t step = std::max<std::size_t>(1, x.size() / 2000);
-        for (std::size_t i = 0; i < x.size(); i += step) {
-          c.x.push_back(x[i]);
-          c.y.push_back(static_cast<double>(i + 1) / x.size());
-        }
-        curves.push_back(c);
+        if (s.samples.count(k)) curves.push_back(plots::cdf_curve(s.samples.at(k), s.label));
       }
       for (const auto& s : sets) {
         const auto& j = s.summary[k];
@@ -170,13 +162,7 @@ int compare_main(CompareArgs& a) {
                          std::string(k) + " [J]", "F", curves, marks);
     }
   }
-  if (!a.json.empty()) {
-    {
-      std::ofstream out(a.json + ".tmp");
-      out << result.dump(2) << "\n";
-    }
-    std::filesystem::rename(a.json + ".tmp", a.json);
-  }
+  if (!a.json.empty()) measure::write_json(a.json, result);
   return 0;
 }
 

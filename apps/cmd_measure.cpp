@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "measure/measure_set.hpp"
 #include "measure/charge_motion.hpp"
+#include "measure/json_file.hpp"
 #include "measure/spatial_map.hpp"
 #include "measure/spectrum.hpp"
 #include "plots/gnuplot.hpp"
@@ -20,15 +21,6 @@ struct MeasureArgs {
   double from = -1;
   std::string y0 = "shell";
 };
-
-void write_json(const std::string& path, const nlohmann::json& j) {
-  {
-    std::ofstream out(path + ".tmp");
-    out << j.dump(2) << "\n";
-    if (!out) throw std::runtime_error(path + ": cannot write");
-  }
-  std::filesystem::rename(path + ".tmp", path);
-}
 
 void print_table(const nlohmann::json& j) {
   std::printf("%-12s %7s %7s  %11s  %-24s %-24s %11s  %-24s %8s\n", "measurand", "n", "n_eff", "mean",
@@ -48,31 +40,17 @@ void print_table(const nlohmann::json& j) {
   for (const auto& [k, v] : j["rates_W"].items()) row(k, v);
 }
 
-void cdf_curve(const std::vector<double>& x, const std::string& title, std::vector<plots::Curve>& out) {
-  std::vector<double> s = x;
-  std::sort(s.begin(), s.end());
-  plots::Curve c;
-  c.title = title;
-  const std::size_t step = std::max<std::size_t>(1, s.size() / 2000);
-  for (std::size_t i = 0; i < s.size(); i += step) {
-    c.x.push_back(s[i]);
-    c.y.push_back(static_cast<double>(i + 1) / s.size());
-  }
-  out.push_back(c);
-}
-
 int measure_main(MeasureArgs& a) {
   if (a.from >= 0) a.opt.from = a.from;
   a.opt.y0_lowest_shell = a.y0 != "axis";
   const measure::MeasureSet set = measure::load_measure_set(a.input, a.opt);
   print_table(set.summary);
-  if (!a.json.empty()) write_json(a.json, set.summary);
+  if (!a.json.empty()) measure::write_json(a.json, set.summary);
   if (!a.plots.empty()) {
     std::filesystem::create_directories(a.plots);
     const std::string label = set.summary["kind"].get<std::string>() + " " + set.summary["body"].get<std::string>();
     for (const char* k : {"E_p", "E_k", "E_r"}) {
-      std::vector<plots::Curve> curves;
-      cdf_curve(set.samples.at(k), label, curves);
+      const std::vector<plots::Curve> curves = {plots::cdf_curve(set.samples.at(k), label)};
       const auto& s = set.summary[k];
       std::vector<plots::Marker> marks = {{s["mean"].get<double>(), s["correlated"]["mean_ci95"][0].get<double>(),
                                            s["correlated"]["mean_ci95"][1].get<double>(), "mean"}};

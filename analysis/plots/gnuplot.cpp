@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -47,6 +48,18 @@ void run(const Scratch& sc, const std::string& script, const std::string& png) {
 }
 
 }  // namespace
+
+Curve cdf_curve(std::vector<double> x, const std::string& title) {
+  std::sort(x.begin(), x.end());
+  Curve c;
+  c.title = title;
+  const std::size_t step = std::max<std::size_t>(1, x.size() / 2000);
+  for (std::size_t i = 0; i < x.size(); i += step) {
+    c.x.push_back(x[i]);
+    c.y.push_back(static_cast<double>(i + 1) / x.size());
+  }
+  return c;
+}
 
 void line_plot(const std::string& png, const std::string& title, const std::string& xlabel, const std::string& ylabel,
                const std::vector<Curve>& curves, const std::vector<Marker>& markers) {

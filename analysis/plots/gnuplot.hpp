@@ -19,6 +19,9 @@ struct Marker {  // a vertical line (a mean) with a shaded band (its interval)
   std::string title;
 };
 
+// The empirical CDF of a sample as a curve (at most about 2,000 points).
+Curve cdf_curve(std::vector<double> sample, const std::string& title);
+
 void line_plot(const std::string& png, const std::string& title, const std::string& xlabel, const std::string& ylabel,
                const std::vector<Curve>& curves, const std::vector<Marker>& markers = {});
 

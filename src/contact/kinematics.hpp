@@ -21,6 +21,16 @@ struct ContactKinematics {
   double dt = 0;              // s
 };
 
+// A spring stored in last step's tangent plane, turned into the current one with its
+// length kept: the contact rotated, the spring did not stretch.
+inline Vec3 into_tangent_plane(const Vec3& v, const Vec3& n) {
+  const double len = v.norm();
+  if (len == 0) return v;
+  const Vec3 t = v - v.dot(n) * n;
+  const double l2 = t.norm();
+  return l2 > 0 ? Vec3(t * (len / l2)) : Vec3::Zero();
+}
+
 // Per-contact memory, carried from step to step while the bodies touch.
 struct ContactHistory {
   Vec3 xi = Vec3::Zero();  // m, tangential spring elongation (lies in the tangent plane)

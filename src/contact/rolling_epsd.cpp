@@ -17,14 +17,7 @@ class EpsdRolling final : public RollingModel {
     const double kr = p.k_r > 0 ? p.k_r : 2.25 * p.kn * p.mu_r * p.mu_r * k.r_eff * k.r_eff;
     if (kr <= 0) return;
     const Vec3 wt = k.w_rel - k.w_rel.dot(k.n) * k.n;
-    Vec3 mk = h.mr;
-    const double len = mk.norm();
-    if (len > 0) {
-      mk -= mk.dot(k.n) * k.n;
-      const double l2 = mk.norm();
-      mk = l2 > 0 ? Vec3(mk * (len / l2)) : Vec3::Zero();
-    }
-    mk -= kr * k.dt * wt;
+    Vec3 mk = into_tangent_plane(h.mr, k.n) - kr * k.dt * wt;
     const double mmax = p.mu_r * k.r_eff * std::abs(f.fn);
     const double mag = mk.norm();
     if (mag > mmax) {

@@ -17,14 +17,7 @@ class HistoryTangential final : public TangentialModel {
   explicit HistoryTangential(bool exact) : exact_(exact) {}
   void apply(const PairParams& p, const ContactKinematics& k, ContactHistory& h,
              ContactForces& f) const override {
-    Vec3 xi = h.xi;
-    const double len = xi.norm();
-    if (len > 0) {
-      xi -= xi.dot(k.n) * k.n;
-      const double l2 = xi.norm();
-      xi = l2 > 0 ? Vec3(xi * (len / l2)) : Vec3::Zero();
-    }
-    xi += k.vt * k.dt;
+    Vec3 xi = into_tangent_plane(h.xi, k.n) + k.vt * k.dt;
     const double ct = dashpot(p.zeta_t, k.m_eff, p.kt, k.dt, exact_);
     Vec3 ft = -p.kt * xi - ct * k.vt;
     const double cap = p.mu * std::abs(f.fn);
