@@ -20,6 +20,10 @@ std::string num(double v) {
 
 void write_atomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
+  const fs::path dir = fs::path(path).parent_path();
+  std::error_code dir_ec;
+  if (!dir.empty() && !fs::is_directory(dir, dir_ec))
+    throw InputError(path + ": cannot write: folder " + dir.string() + " does not exist");
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw InputError(path + ": cannot write (" + tmp + " cannot be created)");
