@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace millsim::apps {
@@ -10,7 +11,9 @@ ProgressReporter::ProgressReporter(std::string label) : label_(std::move(label))
 
 void ProgressReporter::update(const Progress& p) {
   const bool settling = p.sim_time < 0;
-  const double frac = p.sim_end > 0 ? std::max(0.0, p.sim_time) / p.sim_end : 1.0;
+  // Progress over the whole run, settling included, so the ETA holds from the start.
+  const double span = p.sim_end - p.sim_begin;
+  const double frac = span > 0 ? std::clamp((p.sim_time - p.sim_begin) / span, 0.0, 1.0) : 1.0;
   const double ratio = p.wall > 0 ? (p.sim_time + 1e-300) / p.wall : 0;
   const double eta = frac > 0 ? p.wall * (1 - frac) / frac : 0;
   if (tty_) {

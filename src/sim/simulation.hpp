@@ -23,6 +23,7 @@ class RunObserver {
 
 struct Progress {
   double sim_time = 0, sim_end = 0;  // s, negative while settling
+  double sim_begin = 0;              // s, -settle_time: where the run started
   double wall = 0;                   // s since the start
 };
 
