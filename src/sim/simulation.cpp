@@ -51,7 +51,12 @@ RunResult run_simulation(const MillModel& m, MillState& s, Workspace& ws, RunObs
       const auto now = Clock::now();
       if (std::chrono::duration<double>(now - last_report).count() >= 0.5) {
         last_report = now;
-        ctl.progress(Progress{s.time, m.duration, std::chrono::duration<double>(now - t0).count(), -m.settle_time});
+        Progress p;
+        p.sim_time = s.time;
+        p.sim_end = m.duration;
+        p.sim_begin = -m.settle_time;
+        p.wall = std::chrono::duration<double>(now - t0).count();
+        ctl.progress(p);
       }
     }
     step(m, s, ws);
