@@ -90,8 +90,9 @@ TEST_F(Cli, SameSceneAndSeedGiveBitIdenticalFiles) {
     // A different seed places the charge differently.
     ASSERT_EQ(run(sc.string() + " --duration 0.05 --set simulation.settle_time=0.05 --quiet --seed 8 --out " +
                   (dir / "c.h5").string()).rc, 0);
-    if (name == "lab-3d.toml")
+    if (name == "lab-3d.toml") {
       EXPECT_NE(io::H5Reader((dir / "c.h5").string()).read("/bodies/position"), a.read("/bodies/position"));
+    }
     fs::remove(dir / "a.h5");
     fs::remove(dir / "b.h5");
     fs::remove(dir / "c.h5");
