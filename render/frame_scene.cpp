@@ -1,0 +1,179 @@
+#include "frame_scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <toml++/toml.h>
+
+#include "core/error.hpp"
+#include "geometry/mesh_loader.hpp"
+#include "io/h5file.hpp"
+
+namespace millsim::render {
+
+PinholeCamera camera_from_hfov(int width, int height, double hfov_rad, double distance, double mill_length) {
+  if (width < 1 || height < 1) throw InputError("camera: image size must be positive");
+  if (!(hfov_rad > 0 && hfov_rad < M_PI)) throw InputError("camera: horizontal field of view must be in (0, 180) deg");
+  if (!(distance > 0)) throw InputError("camera: distance must be positive");
+  PinholeCamera c;
+  c.width = width;
+  c.height = height;
+  c.fx = c.fy = 0.5 * width / std::tan(0.5 * hfov_rad);
+  c.cx = 0.5 * (width - 1);
+  c.cy = 0.5 * (height - 1);
+  c.position = Vec3(0, 0, mill_length + distance);
+  c.znear = std::max(0.01, 0.5 * distance);
+  c.zfar = distance + mill_length + 1.0;
+  return c;
+}
+
+double framing_hfov(int width, int height, double frame_radius, double distance) {
+  // The circle must span 90 % of the shorter side: f = 0.45 * min(w, h) * distance / radius.
+  const double f = 0.45 * std::min(width, height) * distance / frame_radius;
+  return 2 * std::atan(0.5 * width / f);
+}
+
+Vec3 world_to_camera(const PinholeCamera& cam, const Vec3& p) {
+  return Vec3(p.x() - cam.position.x(), -(p.y() - cam.position.y()), cam.position.z() - p.z());
+}
+
+Projection project(const PinholeCamera& cam, const Vec3& p) {
+  const Vec3 c = world_to_camera(cam, p);
+  Projection r;
+  r.depth = c.z();
+  r.u = cam.fx * c.x() / c.z() + cam.cx;
+  r.v = cam.fy * c.y() / c.z() + cam.cy;
+  return r;
+}
+
+Marker make_marker(const SceneBody& b, int index) {
+  Marker m;
+  m.body = index;
+  m.name = b.name;
+  m.radius = 0.6 * b.radius;
+  if (b.shape == BodyShape::sphere) {
+    m.normal_body = Vec3(0, 0, 1);
+    m.centre_body = Vec3(0, 0, b.radius);
+  } else {
+    m.normal_body = Vec3(0, 1, 0);
+    m.centre_body = Vec3(0, 0.5 * b.length, 0);
+  }
+  return m;
+}
+
+Vec3 marker_centre_world(const FrameScene& s, const Marker& m) {
+  const SceneBody& b = s.bodies.at(m.body);
+  return b.position + b.orientation * m.centre_body;
+}
+
+Vec3 marker_normal_world(const FrameScene& s, const Marker& m) {
+  return s.bodies.at(m.body).orientation * m.normal_body;
+}
+
+PartKind part_kind(const std::string& name, const std::string& material) {
+  if (name == "shell") return PartKind::shell;
+  if (name == "back") return PartKind::back;
+  if (name == "front" || material == "plexiglas") return PartKind::front;
+  return PartKind::other;
+}
+
+std::vector<PartSpec> parse_mill_parts(const std::string& toml_text, const std::string& base_dir,
+                                       const std::string& source_name) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(source_name + ": resolved scene: " + std::string(e.description()));
+  }
+  const double scale = root["mill"]["scale"].value_or(1.0);
+  const toml::array* parts = root["mill"]["parts"].as_array();
+  if (!parts || parts->empty()) throw InputError(source_name + ": resolved scene has no mill.parts");
+  std::vector<PartSpec> out;
+  for (std::size_t i = 0; i < parts->size(); ++i) {
+    const toml::table* t = (*parts)[i].as_table();
+    const std::string what = source_name + ": mill.parts[" + std::to_string(i) + "]";
+    if (!t) throw InputError(what + ": not a table");
+    PartSpec p;
+    p.name = (*t)["name"].value_or(std::string("part") + std::to_string(i));
+    p.material = (*t)["material"].value_or(std::string());
+    const std::optional<std::string> mesh = (*t)["mesh"].value<std::string>();
+    if (!mesh) throw InputError(what + ": no mesh");
+    std::filesystem::path mp(*mesh);
+    if (mp.is_relative()) mp = std::filesystem::path(base_dir) / mp;
+    p.mesh = mp.lexically_normal().string();
+    p.scale = scale;
+    out.push_back(p);
+  }
+  return out;
+}
+
+RunData read_run(const std::string& file) {
+  if (!std::filesystem::exists(file)) throw InputError(file + ": no such run file");
+  io::H5Reader h(file);
+  RunData r;
+  r.file = file;
+  for (const char* p : {"/time", "/mill/angle", "/bodies/position", "/bodies/orientation", "/bodies/radius",
+                        "/bodies/length", "/bodies/shape", "/bodies/name"})
+    if (!h.has(p)) throw InputError(file + ": not a millsim run file (no " + std::string(p) + ")");
+  r.time = h.read("/time");
+  r.mill_angle = h.read("/mill/angle");
+  r.mill_radius = h.read("/mill/radius").at(0);
+  r.mill_length = h.read("/mill/length").at(0);
+  r.names = h.read_strings("/bodies/name");
+  r.shapes = h.read_strings("/bodies/shape");
+  r.radius = h.read("/bodies/radius");
+  r.length = h.read("/bodies/length");
+  r.instrumented = h.has("/bodies/instrumented") ? h.read("/bodies/instrumented")
+                                                 : std::vector<double>(r.names.size(), 0.0);
+  r.position = h.read("/bodies/position");
+  r.orientation = h.read("/bodies/orientation");
+  const std::size_t T = r.time.size(), N = r.names.size();
+  if (r.mill_angle.size() != T || r.position.size() != T * N * 3 || r.orientation.size() != T * N * 4 ||
+      r.radius.size() != N || r.length.size() != N || r.shapes.size() != N)
+    throw InputError(file + ": inconsistent dataset sizes");
+
+  const std::string scene = h.attr_string("/", "scene");
+  const std::string scene_path = h.attr_string("/", "scene_path");
+  const std::string base = std::filesystem::path(scene_path).parent_path().string();
+  for (const PartSpec& p : parse_mill_parts(scene, base.empty() ? "." : base, file + " (scene " + scene_path + ")")) {
+    MillPart part;
+    part.name = p.name;
+    part.kind = part_kind(p.name, p.material);
+    part.mesh = std::make_shared<const TriangleMesh>(load_mesh(p.mesh, p.scale, file + ": mill part " + p.name));
+    r.parts.push_back(std::move(part));
+  }
+  return r;
+}
+
+FrameScene build_frame_scene(const RunData& run, std::size_t sample, const PinholeCamera& cam) {
+  if (sample >= run.samples())
+    throw InputError(run.file + ": sample " + std::to_string(sample) + " beyond the last (" +
+                     std::to_string(run.samples() - 1) + ")");
+  FrameScene s;
+  s.t = run.time[sample];
+  s.sample = static_cast<int>(sample);
+  s.mill_angle = run.mill_angle[sample];
+  s.mill_radius = run.mill_radius;
+  s.mill_length = run.mill_length;
+  s.parts = run.parts;
+  s.camera = cam;
+  const std::size_t N = run.bodies();
+  s.bodies.reserve(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    SceneBody b;
+    b.name = run.names[i];
+    b.shape = run.shapes[i] == "cylinder" ? BodyShape::cylinder : BodyShape::sphere;
+    const double* p = &run.position[(sample * N + i) * 3];
+    const double* q = &run.orientation[(sample * N + i) * 4];
+    b.position = Vec3(p[0], p[1], p[2]);
+    b.orientation = Quat(q[0], q[1], q[2], q[3]).normalized();
+    b.radius = run.radius[i];
+    b.length = run.length[i];
+    b.instrumented = run.instrumented[i] != 0;
+    s.bodies.push_back(b);
+    if (b.instrumented) s.markers.push_back(make_marker(b, static_cast<int>(i)));
+  }
+  return s;
+}
+
+}  // namespace millsim::render
