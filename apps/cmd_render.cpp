@@ -48,7 +48,7 @@ void add_render_command(CLI::App& app) {
     const RunData run = read_run(a->run);
     double frame_r = run.mill_radius;
     for (const MillPart& p : run.parts)
-      if (p.mesh && p.kind != PartKind::front)
+      if (p.mesh && p.kind == PartKind::shell)
         for (const Vec3& v : p.mesh->vertices) frame_r = std::max(frame_r, std::hypot(v.x(), v.y()));
     const PinholeCamera cam =
         camera_from_hfov(w, h, framing_hfov(w, h, frame_r, a->distance), a->distance, run.mill_length);

@@ -190,7 +190,9 @@ tracker::Image OsMesaRenderer::render(const FrameScene& s) {
   glEnable(GL_LIGHT0);
   glEnable(GL_NORMALIZE);
   glShadeModel(GL_SMOOTH);
-  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+  // One-sided: every surface the camera sees faces it with the normal given
+  // (mill normals point into the mill, body normals out of the body).
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
   const float ambient[4] = {0.35f, 0.35f, 0.35f, 1}, none[4] = {0, 0, 0, 1};
   glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
   // Directional light from the upper left, in front of the mill (world frame).
