@@ -33,7 +33,7 @@ std::shared_ptr<TriangleMesh> ring(double R, double L, bool back) {
   }
   if (back) {
     m->vertices.push_back(Vec3(0, 0, 0));
-    for (int i = 0; i < n; ++i) m->triangles.push_back({n, (i + 1) % n, i});
+    for (int i = 0; i < n; ++i) m->triangles.push_back({n, i, (i + 1) % n});  // normal +z, into the mill
   } else {
     for (int i = 0; i < n; ++i) {
       const int a = 2 * i, b = 2 * ((i + 1) % n);
