@@ -52,6 +52,16 @@ void add_render_command(CLI::App& app) {
         for (const Vec3& v : p.mesh->vertices) frame_r = std::max(frame_r, std::hypot(v.x(), v.y()));
     const PinholeCamera cam =
         camera_from_hfov(w, h, framing_hfov(w, h, frame_r, a->distance), a->distance, run.mill_length);
+    {
+      const std::string cam_path = (std::filesystem::path(a->frames) / "camera.csv").string();
+      std::filesystem::create_directories(a->frames);
+      std::FILE* f = std::fopen(cam_path.c_str(), "w");
+      if (!f) throw InputError(cam_path + ": cannot write");
+      std::fprintf(f, "width,height,fx_px,fy_px,cx_px,cy_px,camera_z_m,hfov_deg\n%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
+                   cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, cam.position.z(),
+                   2 * std::atan(0.5 * cam.width / cam.fx) * 180 / M_PI);
+      std::fclose(f);
+    }
     std::vector<std::size_t> samples;
     for (std::size_t s = 0; s < run.samples(); ++s)
       if (run.time[s] >= a->from - 1e-9 && run.time[s] <= a->to + 1e-9) samples.push_back(s);

@@ -13,6 +13,10 @@ namespace millsim::render {
 
 struct RenderOptions {
   int supersample = 3;  // k: draws at k x the size, then averages k x k blocks
+  // Shadow map from the directional light: a depth pass from the light, then
+  // two passes (ambient everywhere, the light added where not shadowed).
+  bool shadows = true;
+  int shadow_map = 2048;  // px, side of the map; at most the supersampled frame's shorter side
 };
 
 class OsMesaRenderer {
