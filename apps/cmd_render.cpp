@@ -1,5 +1,5 @@
 // millsim render RUN.h5 --frames DIR [--size WxH] [--from S --to S] [--every N]
-// [--distance M] [--supersample K]: draws the run's output samples off-screen
+// [--distance M] [--supersample K] [--no-shadows]: draws the run's output samples off-screen
 // (OSMesa) as DIR/frame_00000.png ... and writes the markers' ground truth to
 // DIR/ground_truth.csv (docs/rendering.md).
 #include <chrono>
@@ -24,6 +24,7 @@ void add_render_command(CLI::App& app) {
     std::string run, frames, size = "640x480";
     double from = -1e300, to = 1e300, distance = 1.5;
     int every = 1, supersample = 3;
+    bool no_shadows = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("render", "Render a run's frames off-screen (PNG) with the markers' ground truth");
@@ -39,6 +40,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--supersample", a->supersample, "Anti-aliasing: k x k samples a pixel")
       ->capture_default_str()
       ->check(CLI::Range(1, 8));
+  cmd->add_flag("--no-shadows", a->no_shadows, "Skip the shadow map (faster)");
   cmd->callback([a] {
     using namespace render;
     int w = 0, h = 0;
@@ -75,6 +77,7 @@ void add_render_command(CLI::App& app) {
     std::fprintf(csv, "frame,t,u_px,v_px,x_m,y_m,visible,marker\n");
     RenderOptions opt;
     opt.supersample = a->supersample;
+    opt.shadows = !a->no_shadows;
     OsMesaRenderer renderer(w, h, opt);
     const bool tty = ::isatty(2);
     const auto t0 = std::chrono::steady_clock::now();

@@ -165,3 +165,21 @@ TEST(RenderFrame, NotBlankMillIsGrey) {
   EXPECT_GT(w[0], w[2] + 40) << int(w[0]) << "," << int(w[1]) << "," << int(w[2]);
   if (const char* dump = std::getenv("MILLSIM_RENDER_DUMP")) tracker::write_png(img2, dump);
 }
+
+TEST(RenderFrame, ShadowDarkensTheBackWall) {
+  // The ball's shadow falls on the back wall (z = 0) along the light direction.
+  const Vec3 ball(0.0, 0.0, 0.15), to_light = Vec3(-0.35, 0.55, 0.76).normalized();
+  const Vec3 spot = ball - to_light * (ball.z() / to_light.z());
+  RenderOptions with, without;
+  without.shadows = false;
+  OsMesaRenderer a(320, 240, with), b(320, 240, without);
+  const FrameScene s = small_scene(320, 240, ball);
+  const tracker::Image ia = a.render(s), ib = b.render(s);
+  const Projection q = project(s.camera, spot);
+  const int i = int(std::lround(q.u)), j = int(std::lround(q.v));
+  EXPECT_LT(ia.at(i, j)[1] + 15, ib.at(i, j)[1]) << "shadowed " << int(ia.at(i, j)[1]) << ", unshadowed " << int(ib.at(i, j)[1]);
+  // Away from the shadow the two agree.
+  const Projection far = project(s.camera, Vec3(0.4, -0.3, 0.0));
+  EXPECT_NEAR(ia.at(int(std::lround(far.u)), int(std::lround(far.v)))[1],
+              ib.at(int(std::lround(far.u)), int(std::lround(far.v)))[1], 2);
+}
