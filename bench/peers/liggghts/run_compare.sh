@@ -3,7 +3,8 @@
 #   bench/peers/liggghts/run_compare.sh [SETTLE_S] [DRIVEN_S] [WORKDIR]
 # defaults 0.5 s settle, 2 s driven, /tmp/millsim-liggghts. MILLSIM = the millsim binary
 # (default build/millsim). Builds nothing. Installs liggghts / hdf5-tools with apt-get when missing.
-# One core each, one after the other.
+# One core each, one after the other. EXTRA_SET="key=value ..." adds millsim --set overrides
+# (space-separated, no spaces inside a value); TAG names the outputs (default s<SETTLE>_d<DRIVEN>).
 set -euo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
 ROOT="$(cd "$HERE/../../.." && pwd)"
@@ -19,13 +20,15 @@ need liggghts liggghts
 need h5dump hdf5-tools
 [ -x "$MILLSIM" ] || { echo "no millsim binary at $MILLSIM (set MILLSIM=)"; exit 1; }
 mkdir -p "$WORK"
-TAG="s${SETTLE}_d${DRIVEN}"
+TAG="${TAG:-s${SETTLE}_d${DRIVEN}}"
+EXTRA=()
+for kv in ${EXTRA_SET:-}; do EXTRA+=(--set "$kv"); done
 RUN="$WORK/millsim_$TAG.h5"
 LG="$WORK/liggghts_$TAG"
 
 echo "== millsim: settle $SETTLE s + $DRIVEN s driven (ramp 0, exact_damping 0)"
 "$MILLSIM" run "$SCENE" -o "$RUN" --duration "$DRIVEN" \
-    --set simulation.settle_time="$SETTLE" --set drive.ramp_time=0 --set contact.exact_damping=0 \
+    --set simulation.settle_time="$SETTLE" --set drive.ramp_time=0 --set contact.exact_damping=0 "${EXTRA[@]}" \
     2>&1 | grep -v '^millsim run: .*ETA' | tee "$WORK/millsim_$TAG.log"
 
 echo "== LIGGGHTS input from the millsim state at t = 0"
