@@ -10,4 +10,5 @@ void add_measure_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_export_lab_command(CLI::App& app);
 void add_track_command(CLI::App& app);
+void add_render_command(CLI::App& app);
 }  // namespace millsim::apps
