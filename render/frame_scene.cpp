@@ -132,6 +132,25 @@ RunData read_run(const std::string& file) {
       r.radius.size() != N || r.length.size() != N || r.shapes.size() != N)
     throw InputError(file + ": inconsistent dataset sizes");
 
+  // End walls are drawn as discs of the shell's radius: the collision plates are
+  // square grids a little wider than the shell (docs/assumptions.md), and their
+  // corners, which no body can reach, would show behind the mill as a square.
+  auto as_disc = [&](const TriangleMesh& plate) {
+    if (plate.triangles.empty() || !(r.mill_radius > 0)) return plate;
+    double z = 0;
+    for (const auto& v : plate.vertices) z += v.z() / plate.vertices.size();
+    const bool plus_z = plate.normal(0).z() > 0;
+    TriangleMesh d;
+    const int n = 180;
+    d.vertices.push_back(Vec3(0, 0, z));
+    for (int k = 0; k < n; ++k)
+      d.vertices.push_back(Vec3(r.mill_radius * std::cos(2 * M_PI * k / n), r.mill_radius * std::sin(2 * M_PI * k / n), z));
+    for (int k = 0; k < n; ++k) {
+      const int a = 1 + k, b = 1 + (k + 1) % n;
+      d.triangles.push_back(plus_z ? std::array<int, 3>{0, a, b} : std::array<int, 3>{0, b, a});
+    }
+    return d;
+  };
   const std::string scene = h.attr_string("/", "scene");
   const std::string scene_path = h.attr_string("/", "scene_path");
   const std::string base = std::filesystem::path(scene_path).parent_path().string();
@@ -139,7 +158,9 @@ RunData read_run(const std::string& file) {
     MillPart part;
     part.name = p.name;
     part.kind = part_kind(p.name, p.material);
-    part.mesh = std::make_shared<const TriangleMesh>(load_mesh(p.mesh, p.scale, file + ": mill part " + p.name));
+    TriangleMesh mesh = load_mesh(p.mesh, p.scale, file + ": mill part " + p.name);
+    if (part.kind == PartKind::back || part.kind == PartKind::front) mesh = as_disc(mesh);
+    part.mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
     r.parts.push_back(std::move(part));
   }
   return r;

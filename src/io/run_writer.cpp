@@ -95,7 +95,8 @@ struct RunWriter::Impl final : InstrumentSink {
     file.set_attr("/", "program", std::string("millsim"));
     file.set_attr("/", "version", std::string(MILLSIM_VERSION));
     file.set_attr("/", "scene", m.resolved_scene);
-    file.set_attr("/", "scene_path", m.scene_path);
+    // Absolute, so tools reading the run (render) find the meshes from any folder.
+    file.set_attr("/", "scene_path", m.scene_path.empty() ? std::string() : std::filesystem::absolute(m.scene_path).string());
     file.set_attr("/", "seed", static_cast<std::int64_t>(m.seed));
     file.set_attr("/", "threads", static_cast<std::int64_t>(m.threads));
     file.set_attr("/", "dt", m.dt);
