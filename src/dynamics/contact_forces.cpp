@@ -35,6 +35,7 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     ws.m_n[i].setZero();
     ws.m_t[i].setZero();
     ws.m_r[i].setZero();
+    ws.power[i] = 0;
     ws.next_history[i].clear();
   }
   ws.mill_m_n.setZero();
@@ -88,12 +89,14 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     ws.m_n[c.a] += k.ra.cross(fn);
     ws.m_t[c.a] += c.f.ma_t;
     ws.m_r[c.a] += c.f.m_roll;
+    ws.power[c.a] += c.f.power;
     if (c.b >= 0) {
       ws.f_n[c.b] -= fn;
       ws.f_t[c.b] -= c.f.ft;
       ws.m_n[c.b] -= k.rb.cross(fn);
       ws.m_t[c.b] += c.f.mb_t;
       ws.m_r[c.b] -= c.f.m_roll;
+      ws.power[c.b] += c.f.power;
     } else {
       ws.mill_m_n -= k.rb.cross(fn);
       ws.mill_m_t += c.f.mb_t;

@@ -7,6 +7,7 @@ Workspace::Workspace(const MillModel& m) : detector(make_detector(m)) {
   next_history.resize(n);
   f_n.assign(n, Vec3::Zero());
   f_t = m_n = m_t = m_r = v_mid = w_mid = f_n;
+  power.assign(n, 0.0);
   for (const auto& b : m.bodies) hot.push_back(BodyHot{b.mass, b.radius, b.rolling_inertia, b.material});
 }
 

@@ -30,6 +30,7 @@ struct Workspace {
 
   // On each body, from this step's contacts (N, N m): normal, tangential, rolling parts.
   std::vector<Vec3> f_n, f_t, m_n, m_t, m_r;
+  std::vector<double> power;  // W dissipated at each body's contacts (heats it: instruments)
   Vec3 mill_m_n = Vec3::Zero(), mill_m_t = Vec3::Zero(), mill_m_r = Vec3::Zero();  // on the mill, about the origin
   double e_n = 0, e_t = 0, e_r = 0;  // J, stored in the springs after this step's forces
 

@@ -33,21 +33,11 @@ InstrumentBank::InstrumentBank(const MillModel& m) {
     if (spec.camera) l.camera_stride = stride(spec.camera->rate, m.dt);
     live_.push_back(l);
   }
-  body_power_.assign(m.bodies.size(), 0.0);
 }
 
 void InstrumentBank::step(const MillModel& m, const MillState& s, const Workspace& ws, std::int64_t n,
                           InstrumentSink& out) {
   if (live_.empty()) return;
-  bool thermal = false;
-  for (const auto& spec : m.instruments) thermal |= spec.thermal.has_value();
-  if (thermal && n > 0) {
-    for (const InstrumentSpec& spec : m.instruments) body_power_[spec.body] = 0;
-    for (const Contact& c : s.contacts) {
-      body_power_[c.a] += c.f.power;
-      if (c.b >= 0) body_power_[c.b] += c.f.power;
-    }
-  }
   for (std::size_t k = 0; k < m.instruments.size(); ++k) {
     const InstrumentSpec& spec = m.instruments[k];
     Live& l = live_[k];
@@ -86,7 +76,7 @@ void InstrumentBank::step(const MillModel& m, const MillState& s, const Workspac
       const ThermalSpec& th = *spec.thermal;
       if (n > 0) {
         // Lumped body: C dT/dt = share * P_contacts - loss (T - T_ambient), explicit in time.
-        const double q_in = th.share * body_power_[i] * m.dt;
+        const double q_in = th.share * ws.power[i] * m.dt;
         l.heat_in += q_in;
         l.temperature += (q_in - th.loss * (l.temperature - th.ambient) * m.dt) / th.heat_capacity;
       }

@@ -32,7 +32,6 @@ class InstrumentBank {
     std::int64_t gyro_stride = 1, accel_stride = 1, thermal_stride = 1, camera_stride = 1;
   };
   std::vector<Live> live_;
-  std::vector<double> body_power_;  // W dissipated at each body's contacts this step
 };
 
 }  // namespace millsim
