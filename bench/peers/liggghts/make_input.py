@@ -2,7 +2,7 @@
 """Write a LIGGGHTS 3.8 input for the millsim scene, starting from a millsim run's
 state at the drive start (sample 0 of /time, t = 0).
 
-    make_input.py SCENE.toml RUN.h5 OUTDIR --duration S [--output-interval 0.01]
+    make_input.py SCENE.toml RUN.h5 OUTDIR --duration S [--output-interval S] [--rolling] [--track NAME]
 
 Writes OUTDIR/in.mill, OUTDIR/start.data (positions, velocities, spins at t = 0),
 OUTDIR/<part>.stl (ASCII copies of the scene's binary STL meshes) and
@@ -55,8 +55,14 @@ def main():
     ap.add_argument("run")
     ap.add_argument("outdir")
     ap.add_argument("--duration", type=float, required=True, help="s driven")
-    ap.add_argument("--output-interval", type=float, default=0.01)
+    ap.add_argument("--output-interval", type=float, default=None,
+                    help="s between thermo rows (default: the run's own output spacing)")
     ap.add_argument("--skin", type=float, default=0.005)
+    ap.add_argument("--rolling", action="store_true",
+                    help="rolling_friction cdt, coefficientRollingFriction = the scene's rolling_friction")
+    ap.add_argument("--track", default="",
+                    help="dump this instrumented body (name, as in /bodies/name) to track.dump")
+    ap.add_argument("--track-every", type=int, default=10, help="steps between track.dump rows")
     a = ap.parse_args()
     os.makedirs(a.outdir, exist_ok=True)
     scene = tomllib.load(open(a.scene, "rb"))
@@ -107,20 +113,21 @@ def main():
         meff = mj if mi is None else mi if mj is None else mi * mj / (mi + mj)
         zn = it["damping_n"]
         zt = it.get("damping_t", zn)
-        return dict(kn=it["kn"], kt=it["kt"], mu=it["friction"], meff=meff,
+        return dict(kn=it["kn"], kt=it["kt"], mu=it["friction"], mur=it.get("rolling_friction", 0.0), meff=meff,
                     gn=2 * zn * math.sqrt(meff * it["kn"]),
                     gt=2 * zt * math.sqrt(meff * it["kt"]))
 
-    mats_kn, mats_kt, mats_gn, mats_gt, mats_mu = [], [], [], [], []
+    mats_kn, mats_kt, mats_gn, mats_gt, mats_mu, mats_mur = [], [], [], [], [], []
     for i in range(ntypes):
         for j in range(ntypes):
             L = law(i, j)
             if L is None:   # pair that cannot touch or has no entry: harmless filler
-                L = dict(kn=1e4, kt=1e4, mu=0.0, gn=0.0, gt=0.0, meff=None)
+                L = dict(kn=1e4, kt=1e4, mu=0.0, mur=0.0, gn=0.0, gt=0.0, meff=None)
             else:
                 used["%d-%d" % (i + 1, j + 1)] = L
             mats_kn.append(L["kn"]); mats_kt.append(L["kt"])
             mats_gn.append(L["gn"]); mats_gt.append(L["gt"]); mats_mu.append(L["mu"])
+            mats_mur.append(L["mur"])
 
     # --- meshes
     meshes = []
@@ -152,6 +159,9 @@ def main():
             f.write("%d %.17g %.17g %.17g %.17g %.17g %.17g\n" % (
                 i + 1, vel[3 * i], vel[3 * i + 1], vel[3 * i + 2], ang[3 * i], ang[3 * i + 1], ang[3 * i + 2]))
 
+    if a.output_interval is None:
+        t01 = h5text.dataset(a.run, "/time", [0], [2])
+        a.output_interval = t01[1] - t01[0]
     nout = max(1, round(a.output_interval / dt))
     nsteps = round(a.duration / dt)
     period = 2 * math.pi / omega
@@ -172,7 +182,11 @@ def main():
     L.append("fix m4 all property/global gammat_abs peratomtypepair %d %s" % (ntypes, fmt(mats_gt)))
     L.append("fix m5 all property/global coefficientFriction peratomtypepair %d %s" % (ntypes, fmt(mats_mu)))
     # gamman/gammat (relative) also declared in case the model asks for them; unused with absolute_damping on
-    L.append("pair_style gran model hooke/stiffness tangential history absolute_damping on")
+    roll = " rolling_friction cdt" if a.rolling else ""
+    if a.rolling:
+        L.append("fix m6 all property/global coefficientRollingFriction peratomtypepair %d %s"
+                 % (ntypes, fmt(mats_mur)))
+    L.append("pair_style gran model hooke/stiffness tangential history%s absolute_damping on" % roll)
     L.append("pair_coeff * *")
     L.append("timestep %.17g" % dt)
     L.append("fix gravi all gravity %.10g vector %s" % (gmag, fmt([x / gmag for x in g])))
@@ -181,8 +195,8 @@ def main():
         L.append("fix %s all mesh/surface/stress file %s type %d curvature_tolerant yes reference_point 0. 0. 0."
                  % (name, fn, len(groups) + 1 + k))
         names.append(name)
-    L.append("fix walls all wall/gran model hooke/stiffness tangential history "
-             "mesh n_meshes %d meshes %s absolute_damping on" % (len(names), " ".join(names)))
+    L.append("fix walls all wall/gran model hooke/stiffness tangential history%s "
+             "mesh n_meshes %d meshes %s absolute_damping on" % (roll, len(names), " ".join(names)))
     for name in names:
         L.append("fix mv_%s all move/mesh mesh %s rotate origin 0. 0. 0. axis 0. 0. 1. period %.17g"
                  % (name, name, period))
@@ -195,6 +209,16 @@ def main():
     L.append("fix avt all ave/time 1 %d %d %s" % (nout, nout, tz))
     cols = " ".join("f_avt[%d]" % (k + 1) for k in range(len(names)))
     inst = " ".join("f_%s[%d]" % (n, c) for n in names for c in (1, 2, 3, 4, 5, 6))
+    track_id = None
+    if a.track:
+        names_b = h5text.strings(a.run, "/bodies/name")
+        if a.track not in names_b:
+            raise SystemExit("no body named %s in %s" % (a.track, a.run))
+        track_id = names_b.index(a.track) + 1
+        # one atom's state every track_every steps (the first row is step 0 = t 0)
+        L.append("group trk id %d" % track_id)
+        L.append("dump trk trk custom %d track.dump id x y z vx vy vz omegax omegay omegaz" % a.track_every)
+        L.append('dump_modify trk format "%d %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g"')
     L.append("thermo_style custom step time atoms c_ke c_erot c_pe %s %s" % (cols, inst))
     L.append("thermo_modify norm no lost ignore")
     L.append("thermo %d" % nout)
@@ -202,6 +226,9 @@ def main():
     open(os.path.join(a.outdir, "in.mill"), "w").write("\n".join(L) + "\n")
 
     setup = dict(dt=dt, omega=omega, period=period, nsteps=nsteps, nout=nout, N=N,
+                 rolling=a.rolling, track=dict(name=a.track, id=track_id, every=a.track_every,
+                                               mass=mass[track_id - 1], radius=radius[track_id - 1])
+                 if track_id else None, mill_radius=R, gravity=gmag,
                  types={i + 1: tmat[i] for i in range(ntypes)},
                  type_mass={i + 1: tmass[i] for i in range(ntypes)},
                  body_groups=[dict(type=k + 1, material=g_[0], mass=g_[1], radius=g_[2],

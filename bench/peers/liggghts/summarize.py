@@ -19,6 +19,17 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import h5text  # noqa: E402
+import tsstats  # noqa: E402
+
+QUANT = (("p", "mean power per kg [W/kg]", "power_W_per_kg"),
+         ("ek", "mean E_k per ball [J]", "E_k_per_ball"),
+         ("er", "mean E_r per ball [J]", "E_r_per_ball"),
+         ("ep", "mean E_p per ball [J]", "E_p_per_ball"))
+
+# CI short form (--check): over 0 < t <= the end (0.3 s driven), before the two runs part,
+# |LIGGGHTS window mean / millsim window mean - 1| must stay below these. Measured on
+# lab-3d, seed 1, 0.5 s settle + 0.3 s driven: docs/validation.md, "CI short form".
+CHECK_TOL = {"p": 0.03, "ek": 0.03, "er": 0.06, "ep": 0.005}
 
 
 def read_liggghts(d):
@@ -53,6 +64,10 @@ def main():
     ap.add_argument("lgdir")
     ap.add_argument("--millsim-log")
     ap.add_argument("--skip", type=float, default=0.0, help="s of the driven phase left out")
+    ap.add_argument("--json", help="write the table, intervals and verdicts as JSON")
+    ap.add_argument("--batches", type=int, default=10, help="batch-means batches")
+    ap.add_argument("--check", action="store_true",
+                    help="CI: exit 1 when a window mean differs beyond CHECK_TOL")
     a = ap.parse_args()
     setup, rows, loop = read_liggghts(a.lgdir)
     N, M, omega = setup["N"], setup["total_mass"], setup["omega"]
@@ -77,12 +92,37 @@ def main():
 
     print("window: %.4g < t <= %.4g s driven; millsim %d samples, LIGGGHTS %d samples; "
           "%d bodies, %.4g kg, omega %.6g rad/s" % (a.skip, tend, len(sel), len(lsel), N, M, omega))
-    print("%-34s %14s %14s %10s" % ("quantity", "millsim", "LIGGGHTS 3.8", "L/m - 1"))
-    for key, name, scale in (("p", "mean power per kg [W/kg]", 1 / M),
-                             ("ek", "mean E_k per ball [J]", 1 / N),
-                             ("er", "mean E_r per ball [J]", 1 / N),
-                             ("ep", "mean E_p per ball [J]", 1 / N)):
-        print("%-34s %14.6g %14.6g %+10.3f" % (name, m[key] * scale, l[key] * scale, l[key] / m[key] - 1))
+    scale = {"p": 1 / M, "ek": 1 / N, "er": 1 / N, "ep": 1 / N}
+    result = dict(window=[a.skip, tend], samples=[len(sel), len(lsel)], bodies=N, mass=M, omega=omega,
+                  quantities={})
+    print("95 %% intervals: the wider of Sokal's (tau, c = 5) and batch means (%d batches); "
+          "agree = |L - m| within the combined half-width sqrt(h_m^2 + h_L^2), or within 5 %% "
+          "where that half-width exceeds 5 %% of the mean" % a.batches)
+    print("%-28s %22s %22s %9s %8s %7s %7s  %s" % ("quantity", "millsim +- h", "LIGGGHTS 3.8 +- h", "L/m - 1",
+                                                  "comb h", "tau_m", "tau_L", "verdict"))
+    fails = []
+    for key, name, jname in QUANT:
+        k = scale[key]
+        xm = [ms[key][i] * k for i in sel]
+        xl = [lg[key][i] * k for i in lsel]
+        im, il = tsstats.interval(xm, a.batches), tsstats.interval(xl, a.batches)
+        d = il["mean"] - im["mean"]
+        comb = (im["half"] ** 2 + il["half"] ** 2) ** 0.5
+        rel = d / im["mean"]
+        wide = comb > 0.05 * abs(im["mean"])
+        agree = abs(rel) <= 0.05 if wide else abs(d) <= comb
+        verdict = ("agree" if agree else "DIFFER") + (" (5 % rule: interval too wide)" if wide else "")
+        print("%-28s %11.5g +- %-7.2g %11.5g +- %-7.2g %+8.2f%% %7.2f%% %7.1f %7.1f  %s" % (
+            name, im["mean"], im["half"], il["mean"], il["half"], 100 * rel, 100 * comb / abs(im["mean"]),
+            im["sokal"]["tau"], il["sokal"]["tau"], verdict))
+        result["quantities"][jname] = dict(
+            millsim=dict(mean=im["mean"], half95=im["half"], tau_samples=im["sokal"]["tau"],
+                         half95_sokal=im["sokal"]["half"], half95_batch=im["batch"]["half"]),
+            liggghts=dict(mean=il["mean"], half95=il["half"], tau_samples=il["sokal"]["tau"],
+                          half95_sokal=il["sokal"]["half"], half95_batch=il["batch"]["half"]),
+            rel_diff=rel, combined_half95=comb, too_wide=wide, agree=agree)
+        if a.check and abs(rel) > CHECK_TOL[key]:
+            fails.append("%s: L/m - 1 = %+.2f %% beyond the CI tolerance %.1f %%" % (name, 100 * rel, 100 * CHECK_TOL[key]))
     print("start (t = 0) E_k, E_r, E_p whole charge [J]: millsim %.6g %.6g %.6g; LIGGGHTS %.6g %.6g %.6g"
           % (ms["ek"][0], ms["er"][0], ms["ep"][0], lg["ek"][0], lg["er"][0], lg["ep"][0]))
     print("time series (whole charge): t, millsim E_k E_r E_p P | LIGGGHTS E_k E_r E_p P")
@@ -106,6 +146,16 @@ def main():
         if w:
             print("millsim whole run (settling + driven): wall %s s, %s particle-steps/s (1 core)%s"
                   % (w.group(1), w.group(2), "; %s steps" % st.group(1) if st else ""))
+            result["millsim_wall_s"] = float(w.group(1))
+    if loop:
+        result["liggghts_loop_s"], result["liggghts_steps"] = loop[0], loop[1]
+    if a.json:
+        json.dump(result, open(a.json, "w"), indent=1)
+    if a.check:
+        if fails:
+            print("CI CHECK FAILED: " + "; ".join(fails))
+            sys.exit(1)
+        print("CI check passed (tolerances: %s)" % ", ".join("%s %.1f %%" % (k, 100 * v) for k, v in CHECK_TOL.items()))
 
 
 if __name__ == "__main__":
