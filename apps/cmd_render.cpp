@@ -23,7 +23,7 @@ void add_render_command(CLI::App& app) {
   struct Args {
     std::string run, frames, size = "640x480";
     double from = -1e300, to = 1e300, distance = 1.5;
-    int every = 1, supersample = 3;
+    int every = 1, supersample = 1;
     bool no_shadows = false;
   };
   auto a = std::make_shared<Args>();
@@ -81,10 +81,12 @@ void add_render_command(CLI::App& app) {
     OsMesaRenderer renderer(w, h, opt);
     const bool tty = ::isatty(2);
     const auto t0 = std::chrono::steady_clock::now();
-    double last = -1e9;
+    double last = -1e9, render_s = 0;
     for (std::size_t i = 0; i < picked.size(); ++i) {
+      const auto r0 = std::chrono::steady_clock::now();
       const FrameScene scene = build_frame_scene(run, picked[i], cam);
       const tracker::Image img = renderer.render(scene);
+      render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05zu.png", i);
       tracker::write_png(img, (std::filesystem::path(a->frames) / name).string());
@@ -100,8 +102,8 @@ void add_render_command(CLI::App& app) {
       }
     }
     if (std::fclose(csv) != 0) throw InputError(csv_path + ": write failed");
-    std::printf("millsim render: %s: %zu frames %dx%d -> %s (ground truth: %s)\n", a->run.c_str(), picked.size(), w, h,
-                a->frames.c_str(), csv_path.c_str());
+    std::printf("millsim render: %s: %zu frames %dx%d -> %s (ground truth: %s); drawing alone %.1f frames/s\n",
+                a->run.c_str(), picked.size(), w, h, a->frames.c_str(), csv_path.c_str(), picked.size() / render_s);
   });
 }
 

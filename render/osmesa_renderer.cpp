@@ -1,7 +1,9 @@
 #include "osmesa_renderer.hpp"
 
+#define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/gl.h>
+#include <GL/glext.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +11,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "gl_shaders.hpp"
 
 namespace millsim::render {
 namespace {
@@ -24,15 +28,6 @@ constexpr Rgb kWood{0.76f, 0.55f, 0.33f};    // charge bodies (birch, PVC alike)
 constexpr Rgb kInstr{0.80f, 0.80f, 0.78f};   // instrumented bodies (aluminium / white PVC)
 constexpr Rgb kMarker{0.12f, 0.31f, 0.86f};  // the blue patch, about (30, 80, 220)
 constexpr float kBackground[3] = {0.06f, 0.06f, 0.07f};
-
-void set_material(const Rgb& c, float specular, float shininess) {
-  const float amb[4] = {c.r, c.g, c.b, 1}, dif[4] = {c.r, c.g, c.b, 1};
-  const float spe[4] = {specular, specular, specular, 1};
-  glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, amb);
-  glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, dif);
-  glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, spe);
-  glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, shininess);
-}
 
 // Unit sphere, smooth normals.
 void emit_sphere(int slices, int stacks) {
@@ -93,6 +88,19 @@ void mult_pose(const Vec3& p, const Quat& q) {
   glMultMatrixd(m);
 }
 
+struct Material {
+  Rgb c;
+  float specular, shininess;
+};
+constexpr Material kShellMat{kShell, 0.35f, 24}, kBackMat{kBack, 0.1f, 8}, kOtherMat{kOther, 0.2f, 16},
+    kWoodMat{kWood, 0.15f, 12}, kInstrMat{kInstr, 0.15f, 12}, kMarkerMat{kMarker, 0.0f, 1};
+
+void set_material(const GlProgram& p, const Material& m) {
+  glUniform3f(p.color, m.c.r, m.c.g, m.c.b);
+  glUniform1f(p.spec, m.specular);
+  glUniform1f(p.shin, m.shininess);
+}
+
 }  // namespace
 
 struct OsMesaRenderer::Impl {
@@ -104,6 +112,13 @@ struct OsMesaRenderer::Impl {
   bool shadows = false;
   int shadow_size = 0;
   GLuint shadow_tex = 0;
+  GLuint msaa_fbo = 0, msaa_rb[2] = {};  // multisampled colour and depth, resolved into OSMesa's buffer
+  GlProgram mesh_prog, sphere_prog;
+  std::vector<float> sphere_attr, corner_attr;  // impostor quads, 4 vertices a sphere
+  std::vector<std::pair<double, int>> order;    // impostors front to back
+  // The last camera pass, for the occlusion probe.
+  double fx = 0, fy = 0, cx = 0, cy = 0, znear = 0, zfar = 0;
+  Vec3 cam_pos = Vec3::Zero();
   // Mesh display lists, keyed by the mesh; the shared_ptr keeps the key alive.
   std::map<const TriangleMesh*, std::pair<std::shared_ptr<const TriangleMesh>, GLuint>> meshes;
 
@@ -134,13 +149,24 @@ OsMesaRenderer::OsMesaRenderer(int width, int height, RenderOptions opt) : impl_
   I.width = width;
   I.height = height;
   I.k = std::clamp(opt.supersample, 1, 8);
-  I.ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
-  if (!I.ctx) throw std::runtime_error("renderer: OSMesaCreateContextExt failed");
+  // GLSL 1.30 needs a 3.0 context; the compatibility profile keeps display lists
+  // and the matrix stack.
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 0, 0};
+  I.ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (!I.ctx) throw std::runtime_error("renderer: OSMesa gave no OpenGL 3.0 compatibility context");
   I.buf.assign(static_cast<std::size_t>(4) * width * I.k * height * I.k, 0);
   if (!OSMesaMakeCurrent(I.ctx, I.buf.data(), GL_UNSIGNED_BYTE, width * I.k, height * I.k)) {
     OSMesaDestroyContext(I.ctx);
     throw std::runtime_error("renderer: OSMesaMakeCurrent failed (" + std::to_string(width * I.k) + "x" +
                              std::to_string(height * I.k) + ")");
+  }
+  try {
+    I.mesh_prog = make_mesh_program();
+    I.sphere_prog = make_sphere_program();
+  } catch (...) {
+    OSMesaDestroyContext(I.ctx);
+    throw;
   }
   const int slices[Impl::kLods] = {12, 24, 48};
   for (int l = 0; l < Impl::kLods; ++l) {
@@ -159,6 +185,9 @@ OsMesaRenderer::OsMesaRenderer(int width, int height, RenderOptions opt) : impl_
   glEndList();
   I.shadows = opt.shadows;
   if (I.shadows) {
+    // The light's depth is drawn into OSMesa's own buffer and copied into the
+    // texture: on llvmpipe that is several times faster than a depth-texture
+    // framebuffer, and caps the map at the frame's shorter side.
     I.shadow_size = std::min({opt.shadow_map, width * I.k, height * I.k});
     glGenTextures(1, &I.shadow_tex);
     glBindTexture(GL_TEXTURE_2D, I.shadow_tex);
@@ -170,7 +199,24 @@ OsMesaRenderer::OsMesaRenderer(int width, int height, RenderOptions opt) : impl_
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_R_TO_TEXTURE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-    glTexParameteri(GL_TEXTURE_2D, GL_DEPTH_TEXTURE_MODE, GL_INTENSITY);
+  }
+  if (opt.msaa > 1) {
+    const int W = width * I.k, H = height * I.k;
+    glGenFramebuffers(1, &I.msaa_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, I.msaa_fbo);
+    glGenRenderbuffers(2, I.msaa_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, I.msaa_rb[0]);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, opt.msaa, GL_RGBA8, W, H);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, I.msaa_rb[0]);
+    glBindRenderbuffer(GL_RENDERBUFFER, I.msaa_rb[1]);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, opt.msaa, GL_DEPTH_COMPONENT24, W, H);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, I.msaa_rb[1]);
+    const GLenum st = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (st != GL_FRAMEBUFFER_COMPLETE) {
+      OSMesaDestroyContext(I.ctx);
+      throw std::runtime_error("renderer: " + std::to_string(opt.msaa) + "x multisampled framebuffer incomplete");
+    }
   }
 }
 
@@ -189,28 +235,49 @@ tracker::Image OsMesaRenderer::render(const FrameScene& s) {
   // Supersampled pinhole: low-res u <-> high-res k u + (k - 1) / 2.
   const double fx = cam.fx * k, fy = cam.fy * k, cx = cam.cx * k + 0.5 * (k - 1), cy = cam.cy * k + 0.5 * (k - 1);
   const double n = cam.znear, f = cam.zfar;
+  I.fx = fx, I.fy = fy, I.cx = cx, I.cy = cy, I.znear = n, I.zfar = f, I.cam_pos = cam.position;
   const Vec3 light_dir = Vec3(-0.35, 0.55, 0.76).normalized();  // towards the light, world frame
 
-  // Everything but the front wall; materials only when lit, markers optional.
-  auto draw = [&](bool materials, bool markers) {
-    glPushMatrix();
-    glRotated(s.mill_angle * 180 / M_PI, 0, 0, 1);
-    for (const MillPart& p : s.parts) {
-      if (p.kind == PartKind::front || !p.mesh) continue;
-      if (materials) {
-        if (p.kind == PartKind::shell) set_material(kShell, 0.35f, 24);
-        else if (p.kind == PartKind::back) set_material(kBack, 0.1f, 8);
-        else set_material(kOther, 0.2f, 16);
-      }
-      glCallList(I.mesh_list(p.mesh));
+  // Plain charge spheres are impostors; cylinders and instrumented bodies (which
+  // carry markers and must show their orientation) are meshes.
+  auto impostor = [](const SceneBody& b) { return b.shape == BodyShape::sphere && !b.instrumented; };
+  I.order.clear();
+  for (std::size_t i = 0; i < s.bodies.size(); ++i)
+    if (impostor(s.bodies[i])) I.order.emplace_back(cam.position.z() - s.bodies[i].position.z(), static_cast<int>(i));
+  // Front to back, so the early depth test (valid under conservative depth) skips hidden balls.
+  std::sort(I.order.begin(), I.order.end());
+  I.sphere_attr.resize(16 * I.order.size());
+  I.corner_attr.resize(8 * I.order.size());
+  static constexpr float kCorners[8] = {-1, -1, 1, -1, 1, 1, -1, 1};
+  for (std::size_t q = 0; q < I.order.size(); ++q) {
+    const SceneBody& b = s.bodies[I.order[q].second];
+    for (int v = 0; v < 4; ++v) {
+      float* a = &I.sphere_attr[16 * q + 4 * v];
+      a[0] = float(b.position.x()), a[1] = float(b.position.y()), a[2] = float(b.position.z()), a[3] = float(b.radius);
+      I.corner_attr[8 * q + 2 * v] = kCorners[2 * v];
+      I.corner_attr[8 * q + 2 * v + 1] = kCorners[2 * v + 1];
     }
-    glPopMatrix();
-    // Bodies, level of detail from the projected radius.
+  }
+
+  auto common = [&](const GlProgram& p, bool depth_only, bool ortho, bool shadowed, const Eigen::Matrix4f& light_tex) {
+    glUseProgram(p.id);
+    glUniform3f(p.light, float(light_dir.x()), float(light_dir.y()), float(light_dir.z()));
+    glUniform1i(p.depth_only, depth_only);
+    glUniform1i(p.shadows, shadowed);
+    glUniform1i(p.shadow_map, 0);
+    glUniformMatrix4fv(p.light_tex, 1, GL_FALSE, light_tex.data());
+    glUniform3f(p.cam, float(cam.position.x()), float(cam.position.y()), float(cam.position.z()));
+    if (p.ortho >= 0) glUniform1i(p.ortho, ortho);
+  };
+  // Bodies before the mill, so the early depth test rejects the walls behind them.
+  auto draw_meshes = [&](bool materials, bool markers, double pixel_scale) {
+    const GlProgram& p = I.mesh_prog;
     for (const SceneBody& b : s.bodies) {
+      if (impostor(b)) continue;
       const double depth = cam.position.z() - b.position.z();
-      const double r_px = depth > 0 ? fx * b.radius / depth : 1e9;
+      const double r_px = depth > 0 ? pixel_scale * b.radius / depth : 1e9;
       const int lod = r_px < 8 ? 0 : r_px < 30 ? 1 : 2;
-      if (materials) set_material(b.instrumented ? kInstr : kWood, 0.15f, 12);
+      if (materials) set_material(p, b.instrumented ? kInstrMat : kWoodMat);
       glPushMatrix();
       mult_pose(b.position, b.orientation);
       if (b.shape == BodyShape::sphere) {
@@ -222,14 +289,24 @@ tracker::Image OsMesaRenderer::render(const FrameScene& s) {
       }
       glPopMatrix();
     }
+    glPushMatrix();
+    glRotated(s.mill_angle * 180 / M_PI, 0, 0, 1);
+    for (const MillPart& part : s.parts) {
+      if (part.kind == PartKind::front || !part.mesh) continue;
+      // The back wall lies behind everything the light reaches first: it takes shadows, casts none.
+      if (!materials && part.kind == PartKind::back) continue;
+      if (materials)
+        set_material(p, part.kind == PartKind::shell ? kShellMat : part.kind == PartKind::back ? kBackMat : kOtherMat);
+      glCallList(I.mesh_list(part.mesh));
+    }
+    glPopMatrix();
     if (!markers) return;
     // Markers: flat discs on the surface, pulled slightly towards the viewer.
-    if (materials) set_material(kMarker, 0.0f, 1);
+    if (materials) set_material(p, kMarkerMat);
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(-2, -2);
     for (const Marker& m : s.markers) {
       const SceneBody& b = s.bodies.at(m.body);
-      // Disc frame: z along the marker normal.
       const Quat to_n = Quat::FromTwoVectors(Vec3(0, 0, 1), m.normal_body);
       glPushMatrix();
       mult_pose(b.position, b.orientation);
@@ -240,15 +317,27 @@ tracker::Image OsMesaRenderer::render(const FrameScene& s) {
     }
     glDisable(GL_POLYGON_OFFSET_FILL);
   };
+  auto draw_impostors = [&](bool materials) {
+    if (I.order.empty()) return;
+    const GlProgram& p = I.sphere_prog;
+    if (materials) set_material(p, kWoodMat);
+    glEnableVertexAttribArray(p.a_sphere);
+    glEnableVertexAttribArray(p.a_corner);
+    glVertexAttribPointer(p.a_sphere, 4, GL_FLOAT, GL_FALSE, 0, I.sphere_attr.data());
+    glVertexAttribPointer(p.a_corner, 2, GL_FLOAT, GL_FALSE, 0, I.corner_attr.data());
+    glDrawArrays(GL_QUADS, 0, static_cast<GLsizei>(4 * I.order.size()));
+    glDisableVertexAttribArray(p.a_sphere);
+    glDisableVertexAttribArray(p.a_corner);
+  };
 
   glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);
-  glEnable(GL_NORMALIZE);
-  glShadeModel(GL_SMOOTH);
+  glDisable(GL_LIGHTING);
 
   // Shadow map: depth from the light (orthographic, covering the mill), copied
   // from the depth buffer into a depth texture.
-  Eigen::Matrix4d light_tex = Eigen::Matrix4d::Identity();
+  Eigen::Matrix4f light_tex = Eigen::Matrix4f::Identity();
   const bool shadows = I.shadows;
   if (shadows) {
     const int S = I.shadow_size;
@@ -271,10 +360,12 @@ tracker::Image OsMesaRenderer::render(const FrameScene& s) {
     P(2, 2) = -2 / (lf - ln);
     P(2, 3) = -(lf + ln) / (lf - ln);
     P(3, 3) = 1;
+    // The lookup is biased towards the light by 3e-4 of the depth range (1.8 mm):
+    // impostor depths are written by the shader, which polygon offset cannot shift.
     Eigen::Matrix4d bias = Eigen::Matrix4d::Identity() * 0.5;
     bias(3, 3) = 1;
-    bias.block<3, 1>(0, 3) = Eigen::Vector3d(0.5, 0.5, 0.5 - 2e-4);
-    light_tex = bias * P * V;
+    bias.block<3, 1>(0, 3) = Eigen::Vector3d(0.5, 0.5, 0.5 - 3e-4);
+    light_tex = (bias * P * V).cast<float>();
 
     glViewport(0, 0, S, S);
     glClear(GL_DEPTH_BUFFER_BIT);
@@ -282,17 +373,21 @@ tracker::Image OsMesaRenderer::render(const FrameScene& s) {
     glLoadMatrixd(P.data());
     glMatrixMode(GL_MODELVIEW);
     glLoadMatrixd(V.data());
-    glDisable(GL_LIGHTING);
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    common(I.sphere_prog, true, true, false, light_tex);
+    draw_impostors(false);
+    common(I.mesh_prog, true, false, false, light_tex);
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(2, 4);
-    draw(false, false);
+    // The light's pixel scale picks coarse body meshes: a shadow edge need not be exact.
+    draw_meshes(false, false, 0.0);
     glDisable(GL_POLYGON_OFFSET_FILL);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glBindTexture(GL_TEXTURE_2D, I.shadow_tex);
     glCopyTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 0, 0, S, S);
   }
 
+  glBindFramebuffer(GL_FRAMEBUFFER, I.msaa_fbo);  // 0, OSMesa's buffer, without multisampling
   glViewport(0, 0, W, H);
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
@@ -303,69 +398,29 @@ tracker::Image OsMesaRenderer::render(const FrameScene& s) {
   glLoadIdentity();
   // Eye frame = world translated: the camera looks along -z with y up.
   glTranslated(-cam.position.x(), -cam.position.y(), -cam.position.z());
-
   glClearColor(kBackground[0], kBackground[1], kBackground[2], 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_LIGHTING);
-  // One-sided: every surface the camera sees faces it with the normal given
-  // (mill normals point into the mill, body normals out of the body).
-  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
-  const float ambient[4] = {0.35f, 0.35f, 0.35f, 1}, none[4] = {0, 0, 0, 1};
-  const float dir[4] = {float(light_dir.x()), float(light_dir.y()), float(light_dir.z()), 0};
-  const float white[4] = {0.72f, 0.72f, 0.72f, 1}, spec[4] = {0.5f, 0.5f, 0.5f, 1};
-  glLightfv(GL_LIGHT0, GL_POSITION, dir);
-  glLightfv(GL_LIGHT0, GL_AMBIENT, none);
-  glLightfv(GL_LIGHT0, GL_DIFFUSE, white);
-  glLightfv(GL_LIGHT0, GL_SPECULAR, spec);
-  if (!shadows) {
-    glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
-    glEnable(GL_LIGHT0);
-    draw(true, true);
-  } else {
-    // Pass 1: ambient only, everywhere.
-    glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
-    glDisable(GL_LIGHT0);
-    draw(true, true);
-    // Pass 2: the directional light, added where the shadow test passes.
-    glLightModelfv(GL_LIGHT_MODEL_AMBIENT, none);
-    glEnable(GL_LIGHT0);
-    // Eye-linear texgen with identity planes given under the camera view = world coordinates.
-    const double rows[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
-    const GLenum coord[4] = {GL_S, GL_T, GL_R, GL_Q};
-    const GLenum gen[4] = {GL_TEXTURE_GEN_S, GL_TEXTURE_GEN_T, GL_TEXTURE_GEN_R, GL_TEXTURE_GEN_Q};
-    for (int c = 0; c < 4; ++c) {
-      glTexGeni(coord[c], GL_TEXTURE_GEN_MODE, GL_EYE_LINEAR);
-      glTexGendv(coord[c], GL_EYE_PLANE, rows[c]);
-      glEnable(gen[c]);
-    }
-    glMatrixMode(GL_TEXTURE);
-    glLoadMatrixd(light_tex.data());
-    glMatrixMode(GL_MODELVIEW);
+  if (shadows) {
+    glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, I.shadow_tex);
-    glEnable(GL_TEXTURE_2D);
-    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-    glEnable(GL_ALPHA_TEST);
-    glAlphaFunc(GL_GREATER, 0.5f);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_ONE, GL_ONE);
-    glDepthFunc(GL_EQUAL);
-    glDepthMask(GL_FALSE);
-    draw(true, true);
-    glDepthMask(GL_TRUE);
-    glDepthFunc(GL_LESS);
-    glDisable(GL_BLEND);
-    glDisable(GL_ALPHA_TEST);
-    glDisable(GL_TEXTURE_2D);
-    for (int c = 0; c < 4; ++c) glDisable(gen[c]);
-    glMatrixMode(GL_TEXTURE);
-    glLoadIdentity();
-    glMatrixMode(GL_MODELVIEW);
+  }
+  common(I.sphere_prog, false, false, shadows, light_tex);
+  draw_impostors(true);
+  common(I.mesh_prog, false, false, shadows, light_tex);
+  draw_meshes(true, true, fx);
+  glUseProgram(0);
+  if (I.msaa_fbo) {
+    // Resolve colour (average of the samples) and depth (one sample, for the occlusion probe).
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, I.msaa_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
   glFinish();
 
   // Box filter k x k; OSMesa's buffer has row 0 at the bottom.
   tracker::Image img(I.width, I.height);
-  const double inv = 1.0 / (k * k);
+  const int kk = k * k;
   for (int j = 0; j < I.height; ++j)
     for (int i = 0; i < I.width; ++i) {
       int acc[3] = {0, 0, 0};
@@ -375,9 +430,41 @@ tracker::Image OsMesaRenderer::render(const FrameScene& s) {
           for (int c = 0; c < 3; ++c) acc[c] += row[4 * dx + c];
       }
       std::uint8_t* px = img.at(i, j);
-      for (int c = 0; c < 3; ++c) px[c] = static_cast<std::uint8_t>(std::lround(acc[c] * inv));
+      for (int c = 0; c < 3; ++c) px[c] = static_cast<std::uint8_t>((2 * acc[c] + kk) / (2 * kk));  // rounded
     }
   return img;
+}
+
+double OsMesaRenderer::visible_fraction(const FrameScene& s, const Marker& m) const {
+  const Impl& I = *impl_;
+  const int W = I.width * I.k, H = I.height * I.k;
+  const SceneBody& b = s.bodies.at(m.body);
+  const Vec3 c = marker_centre_world(s, m), nrm = marker_normal_world(s, m);
+  const Vec3 e1 = nrm.unitOrthogonal(), e2 = nrm.cross(e1);
+  // Depth slack: the disc sits 1e-3 r proud of its body and polygon offset pulls
+  // it further forward; anything nearer than this is another body.
+  const double slack = std::max(1e-3, 0.05 * b.radius);
+  int seen = 0, total = 0;
+  for (int ring = 0; ring < 3; ++ring) {
+    const int count = ring == 0 ? 1 : 8;
+    const double rr = ring == 0 ? 0 : (ring == 1 ? 0.45 : 0.85) * m.radius;
+    for (int q = 0; q < count; ++q) {
+      const double a = 2 * M_PI * q / count;
+      const Vec3 p = c + nrm * (1e-3 * b.radius) + rr * (std::cos(a) * e1 + std::sin(a) * e2);
+      ++total;
+      const double depth = I.cam_pos.z() - p.z();
+      if (depth <= I.znear) continue;
+      const double U = I.fx * (p.x() - I.cam_pos.x()) / depth + I.cx, V = I.fy * -(p.y() - I.cam_pos.y()) / depth + I.cy;
+      const int iu = static_cast<int>(std::lround(U)), iv = static_cast<int>(std::lround(V));
+      if (iu < 0 || iv < 0 || iu >= W || iv >= H) continue;
+      float d = 1;
+      glReadPixels(iu, H - 1 - iv, 1, 1, GL_DEPTH_COMPONENT, GL_FLOAT, &d);
+      const double n = I.znear, f = I.zfar;
+      const double z_buf = 2 * f * n / (f + n - (2.0 * d - 1) * (f - n));
+      if (z_buf >= depth - slack) ++seen;
+    }
+  }
+  return static_cast<double>(seen) / total;
 }
 
 }  // namespace millsim::render

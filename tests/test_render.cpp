@@ -185,3 +185,64 @@ TEST(RenderFrame, ShadowDarkensTheBackWall) {
   EXPECT_NEAR(ia.at(int(std::lround(far.u)), int(std::lround(far.v)))[1],
               ib.at(int(std::lround(far.u)), int(std::lround(far.v)))[1], 2);
 }
+
+namespace {
+bool is_wood(const std::uint8_t* px) { return px[0] > px[2] + 20; }  // shadowed wood too
+}  // namespace
+
+TEST(RenderFrame, ImpostorSphereHasTheProjectedSilhouette) {
+  // A plain charge sphere (drawn as a ray-traced impostor) off the axis: every
+  // pixel whose ray passes inside the sphere by more than a pixel is wood, every
+  // pixel whose ray misses it by more than a pixel is not.
+  OsMesaRenderer r(320, 240);
+  FrameScene s = small_scene(320, 240, Vec3(-0.5, 0.5, 0.1));  // instrumented ball out of the way
+  SceneBody wood;
+  wood.shape = BodyShape::sphere;
+  wood.position = Vec3(0.31, -0.22, 0.18);
+  wood.radius = 0.1;
+  wood.name = "charge";
+  s.bodies.push_back(wood);
+  const tracker::Image img = r.render(s);
+  const PinholeCamera& c = s.camera;
+  int inside = 0, wrong = 0;
+  for (int j = 0; j < c.height; ++j)
+    for (int i = 0; i < c.width; ++i) {
+      const Vec3 d = Vec3((i - c.cx) / c.fx, -(j - c.cy) / c.fy, -1).normalized();
+      const Vec3 oc = wood.position - c.position;
+      const double miss = (oc - oc.dot(d) * d).norm() - wood.radius;  // m, closest approach less r
+      const double px = std::abs(miss) * c.fx / oc.norm();
+      if (px < 1.0) continue;
+      const bool hit = miss < 0;
+      inside += hit;
+      if (hit != is_wood(img.at(i, j))) ++wrong;
+    }
+  EXPECT_GT(inside, 300);
+  EXPECT_EQ(wrong, 0);
+}
+
+TEST(RenderFrame, OcclusionHidesTheMarker) {
+  OsMesaRenderer r(320, 240);
+  FrameScene s = small_scene(320, 240, Vec3(0.1, -0.3, 0.15));
+  ASSERT_TRUE(ground_truth(s).at(0).visible);
+  r.render(s);
+  EXPECT_DOUBLE_EQ(r.visible_fraction(s, s.markers[0]), 1.0);
+  // A charge ball between the marker and the camera hides it; one behind does not.
+  SceneBody wood = s.bodies[0];
+  wood.instrumented = false;
+  wood.name = "charge";
+  wood.position = Vec3(0.1, -0.3, 0.27);
+  s.bodies.push_back(wood);
+  const tracker::Image hidden = r.render(s);
+  EXPECT_DOUBLE_EQ(r.visible_fraction(s, s.markers[0]), 0.0);
+  double u, v;
+  EXPECT_FALSE(blue_centroid(hidden, u, v));
+  // Half covered: a ball beside the line of sight, overlapping the marker's left half.
+  s.bodies[1].position = Vec3(0.1 - 0.05, -0.3, 0.27);
+  r.render(s);
+  const double f = r.visible_fraction(s, s.markers[0]);
+  EXPECT_GT(f, 0.2);
+  EXPECT_LT(f, 0.8);
+  s.bodies[1].position = Vec3(0.1, -0.3, 0.03);  // behind
+  r.render(s);
+  EXPECT_DOUBLE_EQ(r.visible_fraction(s, s.markers[0]), 1.0);
+}

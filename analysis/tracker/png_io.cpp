@@ -41,6 +41,9 @@ void write_png(const Image& img, const std::string& file) {
   pi.width = static_cast<png_uint_32>(img.width);
   pi.height = static_cast<png_uint_32>(img.height);
   pi.format = PNG_FORMAT_RGB;
+  // Fast filtering and compression: frames are written at the camera rate, and
+  // the default settings cost more than drawing the frame.
+  pi.flags = PNG_IMAGE_FLAG_FAST;
   if (!png_image_write_to_file(&pi, file.c_str(), 0, img.rgb.data(), 0, nullptr))
     throw InputError(file + ": cannot write PNG (" + pi.message + ")");
 }
