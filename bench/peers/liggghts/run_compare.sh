@@ -1,7 +1,8 @@
 #!/bin/bash
 # Side-by-side run of scenes/lab-3d.toml in millsim and LIGGGHTS 3.8: same law, same start.
 #   bench/peers/liggghts/run_compare.sh [SETTLE_S] [DRIVEN_S] [WORKDIR]
-#   bench/peers/liggghts/run_compare.sh --ci [WORKDIR]     short form for CI (non-zero exit on disagreement)
+#   bench/peers/liggghts/run_compare.sh --ci [WORKDIR]     short form for CI: settle 0 + 0.2 s driven,
+#       exit 1 when the series disagree beyond summarize.py's CHECK_TOL (about 1 min)
 # defaults 0.5 s settle, 2 s driven, /tmp/millsim-liggghts. MILLSIM = the millsim binary
 # (default build/millsim). Builds nothing. Installs liggghts / hdf5-tools with apt-get when missing.
 # One core each, one after the other. Environment:
@@ -22,8 +23,10 @@ ROOT="$(cd "$HERE/../../.." && pwd)"
 CI=0
 if [ "${1:-}" = "--ci" ]; then
     CI=1; shift
-    SETTLE=0.5; DRIVEN=0.3; WORK="${1:-/tmp/millsim-liggghts-ci}"
-    TRACK=0; SKIP=0
+    # from the placement (settle 0: the same start, no contact history in either code),
+    # 0.2 s with the drive on: 1972 steps each; the checks are summarize.py's CHECK_TOL
+    SETTLE=0; DRIVEN=0.2; WORK="${1:-/tmp/millsim-liggghts-ci}"
+    TRACK=0; SKIP=0; OUTPUT_RATE=200; unset SEED; ROLLING=0; SOLID=1
 else
     SETTLE="${1:-0.5}"
     DRIVEN="${2:-2}"
@@ -39,6 +42,7 @@ if [ -z "${SKIP:-}" ]; then
     SKIP=$("$PY" -c "print(2 if float('$DRIVEN') >= 10 else 0)")
 fi
 
+export DEBIAN_FRONTEND=noninteractive
 need() { command -v "$1" >/dev/null 2>&1 || { echo "installing $2"; apt-get install -y "$2" || { apt-get update && apt-get install -y "$2"; }; }; }
 need liggghts liggghts
 need h5dump hdf5-tools

@@ -26,10 +26,36 @@ QUANT = (("p", "mean power per kg [W/kg]", "power_W_per_kg"),
          ("er", "mean E_r per ball [J]", "E_r_per_ball"),
          ("ep", "mean E_p per ball [J]", "E_p_per_ball"))
 
-# CI short form (--check): over 0 < t <= the end (0.3 s driven), before the two runs part,
-# |LIGGGHTS window mean / millsim window mean - 1| must stay below these. Measured on
-# lab-3d, seed 1, 0.5 s settle + 0.3 s driven: docs/validation.md, "CI short form".
-CHECK_TOL = {"p": 0.03, "ek": 0.03, "er": 0.06, "ep": 0.005}
+# CI short form (--check; run_compare.sh --ci: settle 0, 0.2 s driven, 200 Hz output, seed 1). Both codes
+# start from the same placement (no contact history on either side) and the series agree
+# closely until the fall and the first collapse of the bed make them part. Checked:
+#   ek, ep: max over samples 0 < t <= CHECK_T of |L - m| / (millsim's mean over that window)
+#   p, er:  L / m - 1 of the window means over the whole run
+# E_r has a known offset (LIGGGHTS' Coulomb rule leaves the dashpot uncapped while
+# sticking: more spin at impacts; docs/validation.md), hence its one-sided band.
+# Tolerances from measurements (docs/validation.md, "CI short form").
+CHECK_T = 0.12
+CHECK_TOL = {"ek": (-0.003, 0.003), "ep": (-0.0005, 0.0005), "p": (-0.03, 0.03), "er": (0.01, 0.10)}
+
+
+def check_metrics(t, ms, lg_t, lg, tend):
+    """CI metrics: see CHECK_TOL."""
+    out = {}
+    for key in ("ek", "ep"):
+        pairs = []
+        for i, ti in enumerate(t):
+            if 1e-9 < ti <= CHECK_T + 1e-9:
+                j = min(range(len(lg_t)), key=lambda k: abs(lg_t[k] - ti))
+                if abs(lg_t[j] - ti) < 1e-6:
+                    pairs.append((ms[key][i], lg[key][j]))
+        ref = sum(m for m, _ in pairs) / len(pairs)
+        dev = max(pairs, key=lambda ml: abs(ml[1] - ml[0]))
+        out[key] = (dev[1] - dev[0]) / ref
+    for key in ("p", "er"):
+        a = [ms[key][i] for i in range(len(t)) if 1e-9 < t[i] <= tend + 1e-9]
+        b = [lg[key][j] for j in range(len(lg_t)) if 1e-9 < lg_t[j] <= tend + 1e-9]
+        out[key] = (sum(b) / len(b)) / (sum(a) / len(a)) - 1
+    return out
 
 
 def read_liggghts(d):
@@ -121,8 +147,6 @@ def main():
             liggghts=dict(mean=il["mean"], half95=il["half"], tau_samples=il["sokal"]["tau"],
                           half95_sokal=il["sokal"]["half"], half95_batch=il["batch"]["half"]),
             rel_diff=rel, combined_half95=comb, too_wide=wide, agree=agree)
-        if a.check and abs(rel) > CHECK_TOL[key]:
-            fails.append("%s: L/m - 1 = %+.2f %% beyond the CI tolerance %.1f %%" % (name, 100 * rel, 100 * CHECK_TOL[key]))
     print("start (t = 0) E_k, E_r, E_p whole charge [J]: millsim %.6g %.6g %.6g; LIGGGHTS %.6g %.6g %.6g"
           % (ms["ek"][0], ms["er"][0], ms["ep"][0], lg["ek"][0], lg["er"][0], lg["ep"][0]))
     print("time series (whole charge): t, millsim E_k E_r E_p P | LIGGGHTS E_k E_r E_p P")
@@ -152,10 +176,20 @@ def main():
     if a.json:
         json.dump(result, open(a.json, "w"), indent=1)
     if a.check:
+        cm = check_metrics(t, ms, lg_t, lg, tend)
+        result["check"] = dict(metrics=cm, tolerances=CHECK_TOL, t_check=CHECK_T)
+        for key, v in cm.items():
+            lo, hi = CHECK_TOL[key]
+            print("check %-3s %+8.3f %%  (allowed %+.2f .. %+.2f %%)%s" % (key, 100 * v, 100 * lo, 100 * hi,
+                                                                    "" if lo <= v <= hi else "  FAIL"))
+            if not lo <= v <= hi:
+                fails.append("%s %+.3f %% outside %+.2f .. %+.2f %%" % (key, 100 * v, 100 * lo, 100 * hi))
+        if a.json:
+            json.dump(result, open(a.json, "w"), indent=1)
         if fails:
             print("CI CHECK FAILED: " + "; ".join(fails))
             sys.exit(1)
-        print("CI check passed (tolerances: %s)" % ", ".join("%s %.1f %%" % (k, 100 * v) for k, v in CHECK_TOL.items()))
+        print("CI check passed")
 
 
 if __name__ == "__main__":
