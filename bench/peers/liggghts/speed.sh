@@ -33,12 +33,14 @@ for CASE in "${CASES[@]}"; do
     case "$CASE" in
         lab3d) SCENE="$ROOT/scenes/lab-3d.toml"; SETTLE=1.0; DRIVEN=2.0 ;;
         n*)    N="${CASE#n}"
-               L=$("$PY" -c "print('%.6f' % (0.3048 * $N / 1475.0))")
+               # short mills lose more room at the end walls: below 1000 balls the mill is made
+               # 15 % longer and holds exactly N (charge.count), above it the 30 % fill gives ~N
+               L=$("$PY" -c "print('%.6f' % (0.3048 * $N / 1475.0 * (1.15 if $N < 1000 else 1.0)))")
                "$MILLSIM" mill-mesh --length "$L" --out "$WORK/mesh_$CASE" > /dev/null
                SCENE="$WORK/$CASE.toml"
                "$PY" "$HERE/variant_scene.py" "$ROOT/scenes/lab-3d.toml" "$SCENE" --length "$L" \
-                   --mesh-dir "$WORK/mesh_$CASE" $( [ "$N" -lt 1000 ] && echo --no-instrumented ) > /dev/null
-               if [ "$N" -ge 3000 ]; then SETTLE=1.0; DRIVEN=1.0; else SETTLE=1.0; DRIVEN=3.0; fi ;;
+                   --mesh-dir "$WORK/mesh_$CASE" $( [ "$N" -lt 1000 ] && echo --no-instrumented --balls "$N" ) > /dev/null
+               if [ "$N" -ge 3000 ]; then SETTLE=1.0; DRIVEN=0.6; else SETTLE=1.0; DRIVEN=2.0; fi ;;
         *) echo "unknown case $CASE"; exit 1 ;;
     esac
     read -r IC IA < <("$PY" - "$SCENE" <<'EOF'
