@@ -18,6 +18,7 @@ pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 CONFIG QUIET)
@@ -38,7 +39,8 @@ target_link_libraries(millsim_core PRIVATE ${HDF5_C_LIBRARIES})
 file(GLOB_RECURSE MILLSIM_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/analysis/*.cpp)
 add_library(millsim_analysis OBJECT ${MILLSIM_ANALYSIS_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/empty.cpp)
 target_include_directories(millsim_analysis PUBLIC ${CMAKE_SOURCE_DIR}/analysis)
-target_link_libraries(millsim_analysis PUBLIC millsim_core nlohmann_json::nlohmann_json PkgConfig::FFTW PkgConfig::PNG PRIVATE PkgConfig::TOMLPP)
+# FFmpeg is public: the renderer's video writer uses it too (docs/rendering.md, Video).
+target_link_libraries(millsim_analysis PUBLIC millsim_core nlohmann_json::nlohmann_json PkgConfig::FFTW PkgConfig::PNG PkgConfig::FFMPEG PRIVATE PkgConfig::TOMLPP)
 
 # Off-screen renderer of runs (OSMesa, docs/rendering.md).
 file(GLOB MILLSIM_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/*.cpp)

@@ -1,13 +1,14 @@
-// millsim track FRAMES_DIR --out track.csv [--config tracker.toml]
-// [--corrections FILE] [--fps 30]: follows the colour marker through a folder of
-// PNG frames (docs/tracker.md) and writes a lab-format track.csv.
+// millsim track FRAMES --out track.csv [--config tracker.toml]
+// [--corrections FILE] [--fps HZ]: follows the colour marker through a folder of
+// PNG frames or a video file (docs/tracker.md) and writes a lab-format track.csv.
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "tracker/colour_tracker.hpp"
-#include "tracker/frame_source.hpp"
+#include "tracker/open_frame_source.hpp"
 #include "tracker/track_writer.hpp"
 
 namespace millsim::apps {
@@ -15,25 +16,33 @@ namespace millsim::apps {
 void add_track_command(CLI::App& app) {
   struct Args {
     std::string frames, out, config, corrections;
-    double fps = 30;
+    std::optional<double> fps;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("track", "Track a colour marker through a folder of PNG frames");
-  cmd->add_option("frames", a->frames, "Folder of PNG frames, in name order")->required();
+  CLI::App* cmd = app.add_subcommand("track", "Track a colour marker through a folder of PNG frames or a video");
+  cmd->add_option("frames", a->frames, "Folder of PNG frames (in name order) or a video file (MP4, AVI, MKV, ...)")
+      ->required();
   cmd->add_option("--out", a->out, "Track file to write (lab format; a _status.csv sidecar goes beside it)")
       ->required();
   cmd->add_option("--config", a->config, "Tracker config (TOML, docs/tracker.md); default: built-in");
   cmd->add_option("--corrections", a->corrections, "Hand corrections, CSV frame,x_px,y_px");
-  cmd->add_option("--fps", a->fps, "Frame rate in Hz (t = frame / fps)")->capture_default_str();
+  cmd->add_option("--fps", a->fps,
+                  "Frame rate in Hz, t = frame / fps (default: 30 for a folder, the file's timestamps for a video)");
   cmd->callback([a] {
     using namespace tracker;
     const TrackerConfig cfg = a->config.empty() ? TrackerConfig{} : read_tracker_config(a->config);
     const Corrections corr = a->corrections.empty() ? Corrections{} : read_corrections(a->corrections);
-    PngFolderSource src(a->frames, a->fps);
-    if (!corr.empty() && corr.rbegin()->first >= static_cast<int>(src.size()))
+    const std::unique_ptr<FrameSource> src = open_frame_source(a->frames, a->fps);
+    // The loop of track(), so that a correction beyond the last frame (a video's
+    // frame count is known only once it is read) is reported against its file.
+    ColourTracker tracker(cfg, corr);
+    std::vector<FrameResult> r;
+    Image img;
+    double t = 0;
+    while (src->next(img, t)) r.push_back(tracker.process(img, t));
+    if (!corr.empty() && corr.rbegin()->first >= static_cast<int>(r.size()))
       throw InputError(a->corrections + ": frame " + std::to_string(corr.rbegin()->first) + " is beyond the last frame (" +
-                       std::to_string(src.size() - 1) + ") of " + a->frames);
-    const std::vector<FrameResult> r = track(src, cfg, corr);
+                       std::to_string(static_cast<int>(r.size()) - 1) + ") of " + a->frames);
     write_track(r, cfg.calibration, a->out);
     int n[4] = {0, 0, 0, 0}, edge = 0;
     for (const FrameResult& f : r) ++n[static_cast<int>(f.status)], edge += f.at_edge;
