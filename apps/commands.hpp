@@ -11,4 +11,5 @@ void add_compare_command(CLI::App& app);
 void add_export_lab_command(CLI::App& app);
 void add_track_command(CLI::App& app);
 void add_render_command(CLI::App& app);
+void add_track_validate_command(CLI::App& app);
 }  // namespace millsim::apps

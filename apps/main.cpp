@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   millsim::apps::add_export_lab_command(app);
   millsim::apps::add_track_command(app);
   millsim::apps::add_render_command(app);
+  millsim::apps::add_track_validate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

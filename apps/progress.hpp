@@ -18,4 +18,19 @@ class ProgressReporter {
   double last_plain_ = -1e9;
 };
 
+// Progress through a known count of items (frames): a bar with the rate and the
+// ETA on a terminal, a plain line every 10 s otherwise.
+class CountProgress {
+ public:
+  CountProgress(std::string label, double total, std::string unit);
+  void update(double done, double t);  // t: the item's time in s, shown
+  void done();
+
+ private:
+  std::string label_, unit_;
+  double total_;
+  bool tty_;
+  double start_, last_ = -1e9;
+};
+
 }  // namespace millsim::apps

@@ -46,8 +46,13 @@ Projection project(const PinholeCamera& cam, const Vec3& p) {
   return r;
 }
 
-Marker make_marker(const SceneBody& b, int index) {
+std::array<double, 2> marker_hue_window(MarkerColour c) {
+  return c == MarkerColour::blue ? std::array<double, 2>{190, 260} : std::array<double, 2>{40, 80};
+}
+
+Marker make_marker(const SceneBody& b, int index, int nth) {
   Marker m;
+  m.colour = nth % 2 == 0 ? MarkerColour::blue : MarkerColour::yellow;
   m.body = index;
   m.name = b.name;
   m.radius = 0.6 * b.radius;
@@ -166,33 +171,75 @@ RunData read_run(const std::string& file) {
   return r;
 }
 
-FrameScene build_frame_scene(const RunData& run, std::size_t sample, const PinholeCamera& cam) {
-  if (sample >= run.samples())
-    throw InputError(run.file + ": sample " + std::to_string(sample) + " beyond the last (" +
-                     std::to_string(run.samples() - 1) + ")");
+namespace {
+
+// Fills everything but the body poses and mill angle.
+FrameScene scene_frame(const RunData& run, const PinholeCamera& cam) {
   FrameScene s;
-  s.t = run.time[sample];
-  s.sample = static_cast<int>(sample);
-  s.mill_angle = run.mill_angle[sample];
   s.mill_radius = run.mill_radius;
   s.mill_length = run.mill_length;
   s.parts = run.parts;
   s.camera = cam;
+  return s;
+}
+
+SceneBody body_at(const RunData& run, std::size_t i, const Vec3& position, const Quat& orientation) {
+  SceneBody b;
+  b.name = run.names[i];
+  b.shape = run.shapes[i] == "cylinder" ? BodyShape::cylinder : BodyShape::sphere;
+  b.position = position;
+  b.orientation = orientation;
+  b.radius = run.radius[i];
+  b.length = run.length[i];
+  b.instrumented = run.instrumented[i] != 0;
+  return b;
+}
+
+}  // namespace
+
+FrameScene build_frame_scene_at(const RunData& run, double t, const PinholeCamera& cam) {
+  if (run.samples() == 0) throw InputError(run.file + ": no output samples");
+  const std::size_t T = run.samples(), N = run.bodies();
+  t = std::clamp(t, run.time.front(), run.time.back());
+  const std::size_t hi = static_cast<std::size_t>(std::upper_bound(run.time.begin(), run.time.end(), t) - run.time.begin());
+  const std::size_t a = hi == 0 ? 0 : std::min(hi - 1, T - 1), b = std::min(a + 1, T - 1);
+  const double span = run.time[b] - run.time[a];
+  const double w = span > 0 ? (t - run.time[a]) / span : 0.0;
+  FrameScene s = scene_frame(run, cam);
+  s.t = t;
+  s.sample = static_cast<int>(a);
+  s.mill_angle = (1 - w) * run.mill_angle[a] + w * run.mill_angle[b];
+  s.bodies.reserve(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    const double* pa = &run.position[(a * N + i) * 3];
+    const double* pb = &run.position[(b * N + i) * 3];
+    const double* qa = &run.orientation[(a * N + i) * 4];
+    const double* qb = &run.orientation[(b * N + i) * 4];
+    const Vec3 p = (1 - w) * Vec3(pa[0], pa[1], pa[2]) + w * Vec3(pb[0], pb[1], pb[2]);
+    const Quat q = Quat(qa[0], qa[1], qa[2], qa[3]).normalized().slerp(w, Quat(qb[0], qb[1], qb[2], qb[3]).normalized());
+    s.bodies.push_back(body_at(run, i, p, q));
+    if (s.bodies.back().instrumented)
+      s.markers.push_back(make_marker(s.bodies.back(), static_cast<int>(i), static_cast<int>(s.markers.size())));
+  }
+  return s;
+}
+
+FrameScene build_frame_scene(const RunData& run, std::size_t sample, const PinholeCamera& cam) {
+  if (sample >= run.samples())
+    throw InputError(run.file + ": sample " + std::to_string(sample) + " beyond the last (" +
+                     std::to_string(run.samples() - 1) + ")");
+  FrameScene s = scene_frame(run, cam);
+  s.t = run.time[sample];
+  s.sample = static_cast<int>(sample);
+  s.mill_angle = run.mill_angle[sample];
   const std::size_t N = run.bodies();
   s.bodies.reserve(N);
   for (std::size_t i = 0; i < N; ++i) {
-    SceneBody b;
-    b.name = run.names[i];
-    b.shape = run.shapes[i] == "cylinder" ? BodyShape::cylinder : BodyShape::sphere;
     const double* p = &run.position[(sample * N + i) * 3];
     const double* q = &run.orientation[(sample * N + i) * 4];
-    b.position = Vec3(p[0], p[1], p[2]);
-    b.orientation = Quat(q[0], q[1], q[2], q[3]).normalized();
-    b.radius = run.radius[i];
-    b.length = run.length[i];
-    b.instrumented = run.instrumented[i] != 0;
-    s.bodies.push_back(b);
-    if (b.instrumented) s.markers.push_back(make_marker(b, static_cast<int>(i)));
+    s.bodies.push_back(body_at(run, i, Vec3(p[0], p[1], p[2]), Quat(q[0], q[1], q[2], q[3]).normalized()));
+    if (s.bodies.back().instrumented)
+      s.markers.push_back(make_marker(s.bodies.back(), static_cast<int>(i), static_cast<int>(s.markers.size())));
   }
   return s;
 }

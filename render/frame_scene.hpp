@@ -65,14 +65,18 @@ struct SceneBody {
   std::string name;
 };
 
-// A flat blue disc stuck on an instrumented body: for a sphere a cap centred on
-// the body's +z pole, for a cylinder a disc centred on the +y end face.
+// A flat coloured disc stuck on an instrumented body: for a sphere a cap
+// centred on the body's +z pole, for a cylinder a disc centred on the +y end
+// face. The lab's two patch colours alternate over the instrumented bodies, so
+// that each has its own (thesis 3.2.4): blue, then fluorescent yellow.
+enum class MarkerColour { blue, yellow };
 struct Marker {
   int body = -1;          // index into FrameScene::bodies
   std::string name;       // the body's name
   Vec3 centre_body;       // m, body frame: the point the ground truth reports
   Vec3 normal_body;       // unit, body frame, outward
   double radius = 0;      // m, 0.6 x body radius
+  MarkerColour colour = MarkerColour::blue;
 };
 
 struct FrameScene {
@@ -86,8 +90,11 @@ struct FrameScene {
   PinholeCamera camera;
 };
 
-// Marker of a body as this project defines it (radius 0.6 x body radius).
-Marker make_marker(const SceneBody& b, int index);
+// Marker of a body as this project defines it (radius 0.6 x body radius);
+// `nth` counts the instrumented bodies before it and picks the colour.
+Marker make_marker(const SceneBody& b, int index, int nth = 0);
+// The tracker's hue window (degrees) for a marker colour.
+std::array<double, 2> marker_hue_window(MarkerColour c);
 // Marker centre and outward normal in the world.
 Vec3 marker_centre_world(const FrameScene& s, const Marker& m);
 Vec3 marker_normal_world(const FrameScene& s, const Marker& m);
@@ -124,5 +131,12 @@ PartKind part_kind(const std::string& name, const std::string& material);
 
 // The scene at output sample `sample` (0-based), with the given camera.
 FrameScene build_frame_scene(const RunData& run, std::size_t sample, const PinholeCamera& cam);
+
+// The scene at time t, between output samples: positions and the mill angle
+// interpolated linearly, orientations by slerp. A camera frame rarely falls on
+// an output sample (30 Hz against about 100 Hz), and motion blur needs states
+// inside one exposure. t is clamped to the run's time span; `sample` is the
+// output sample at or before t.
+FrameScene build_frame_scene_at(const RunData& run, double t, const PinholeCamera& cam);
 
 }  // namespace millsim::render

@@ -27,6 +27,7 @@ constexpr Rgb kOther{0.50f, 0.50f, 0.52f};   // any other mill part
 constexpr Rgb kWood{0.76f, 0.55f, 0.33f};    // charge bodies (birch, PVC alike)
 constexpr Rgb kInstr{0.80f, 0.80f, 0.78f};   // instrumented bodies (aluminium / white PVC)
 constexpr Rgb kMarker{0.12f, 0.31f, 0.86f};  // the blue patch, about (30, 80, 220)
+constexpr Rgb kYellow{0.90f, 0.88f, 0.12f};  // the fluorescent yellow patch
 constexpr float kBackground[3] = {0.06f, 0.06f, 0.07f};
 
 // Unit sphere, smooth normals.
@@ -93,7 +94,8 @@ struct Material {
   float specular, shininess;
 };
 constexpr Material kShellMat{kShell, 0.35f, 24}, kBackMat{kBack, 0.1f, 8}, kOtherMat{kOther, 0.2f, 16},
-    kWoodMat{kWood, 0.15f, 12}, kInstrMat{kInstr, 0.15f, 12}, kMarkerMat{kMarker, 0.0f, 1};
+    kWoodMat{kWood, 0.15f, 12}, kInstrMat{kInstr, 0.15f, 12}, kMarkerMat{kMarker, 0.0f, 1},
+    kYellowMat{kYellow, 0.0f, 1};
 
 void set_material(const GlProgram& p, const Material& m) {
   glUniform3f(p.color, m.c.r, m.c.g, m.c.b);
@@ -302,10 +304,10 @@ tracker::Image OsMesaRenderer::render(const FrameScene& s) {
     glPopMatrix();
     if (!markers) return;
     // Markers: flat discs on the surface, pulled slightly towards the viewer.
-    if (materials) set_material(p, kMarkerMat);
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(-2, -2);
     for (const Marker& m : s.markers) {
+      if (materials) set_material(p, m.colour == MarkerColour::blue ? kMarkerMat : kYellowMat);
       const SceneBody& b = s.bodies.at(m.body);
       const Quat to_n = Quat::FromTwoVectors(Vec3(0, 0, 1), m.normal_body);
       glPushMatrix();

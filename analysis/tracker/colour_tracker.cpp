@@ -160,19 +160,19 @@ TrackerConfig read_tracker_config(const std::string& file) {
 std::vector<Blob> detect_blobs(const Image& img, const TrackerConfig& cfg) {
   const int W = img.width, H = img.height;
   const int N = W * H;
-  // Chroma (= saturation x value) is linear in a pixel's coverage by the marker
-  // when the background is grey, so it is the soft membership that makes the
-  // centroid of an anti-aliased edge come out sub-pixel accurate.
-  std::vector<float> chroma(N), hue(N);
   std::vector<int> label(N, -1);
   UnionFind uf;
   uf.parent.reserve(1024);
+  // Saturation and value are tested on integers first: most pixels of a mill
+  // frame are grey or dark, and the hue is worked out only for the others.
+  const double min_mx = cfg.min_value * 255;
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
       const int i = y * W + x;
-      const Hsv p = hsv(img.at(x, y));
-      chroma[i] = static_cast<float>(p.chroma);
-      hue[i] = static_cast<float>(p.h);
+      const std::uint8_t* px = img.at(x, y);
+      const int mx = std::max({px[0], px[1], px[2]}), c = mx - std::min({px[0], px[1], px[2]});
+      if (mx < min_mx || c == 0 || c < cfg.min_saturation * mx) continue;
+      const Hsv p = hsv(px);
       if (!(hue_in(p.h, cfg.hue_min, cfg.hue_max) && p.s >= cfg.min_saturation && p.v >= cfg.min_value)) continue;
       // Provisional labels from the already visited 8-neighbours (W, NW, N, NE).
       int l = -1;
@@ -258,8 +258,12 @@ std::vector<Blob> detect_blobs(const Image& img, const TrackerConfig& cfg) {
         const int i = y * W + x;
         const int li = label[i];
         if (li >= 0 && li != static_cast<int>(l)) continue;  // another blob's pixel
-        if (li < 0 && chroma[i] >= kGreyChroma && !all_hues && !hue_in(hue[i], hlo, hhi)) continue;
-        const double w = chroma[i];
+        // Chroma (= saturation x value) is linear in a pixel's coverage by the
+        // marker when the background is grey, so it is the soft membership that
+        // makes the centroid of an anti-aliased edge come out sub-pixel accurate.
+        const Hsv p = hsv(img.at(x, y));
+        if (li < 0 && p.chroma >= kGreyChroma && !all_hues && !hue_in(p.h, hlo, hhi)) continue;
+        const double w = p.chroma;
         sw += w, swu += w * x, swv += w * y;
       }
     Blob b;
