@@ -43,9 +43,19 @@ void add_track_command(CLI::App& app) {
     if (!corr.empty() && corr.rbegin()->first >= static_cast<int>(r.size()))
       throw InputError(a->corrections + ": frame " + std::to_string(corr.rbegin()->first) + " is beyond the last frame (" +
                        std::to_string(static_cast<int>(r.size()) - 1) + ") of " + a->frames);
-    write_track(r, cfg.calibration, a->out);
     int n[4] = {0, 0, 0, 0}, edge = 0;
     for (const FrameResult& f : r) ++n[static_cast<int>(f.status)], edge += f.at_edge;
+    // A track with no position is almost always the wrong hue window or footage:
+    // say so rather than write an empty track for the importer to trip over.
+    if (n[static_cast<int>(Status::found)] + n[static_cast<int>(Status::corrected)] == 0) {
+      char hue[64];
+      std::snprintf(hue, sizeof hue, "[%g, %g]", cfg.hue_min, cfg.hue_max);
+      throw InputError(a->frames + ": no marker found in any of its " + std::to_string(r.size()) +
+                       " frames (hue window " + hue + " deg" +
+                       (n[static_cast<int>(Status::ambiguous)] ? ", " + std::to_string(n[2]) + " ambiguous" : "") +
+                       "); check the tracker config");
+    }
+    write_track(r, cfg.calibration, a->out);
     std::printf("millsim track: %s: %zu frames: %d found (%d at the image edge), %d lost, %d ambiguous, %d corrected -> %s\n",
                 a->frames.c_str(), r.size(), n[0], edge, n[1], n[2], n[3], a->out.c_str());
     const auto& c = cfg.calibration;

@@ -329,3 +329,39 @@ TEST(VideoCli, BadVideoIsOneLineOnStderr) {
     EXPECT_FALSE(fs::exists(d / "track.csv"));
   }
 }
+
+TEST(VideoCli, VideoWithoutTheMarkerIsAnError) {
+  TempDir d;
+  {
+    render::VideoWriter w(d / "grey.mp4", kW, kH, 30);
+    Image img(kW, kH);
+    std::fill(img.rgb.begin(), img.rgb.end(), kGrey);
+    for (int k = 0; k < 10; ++k) w.write(img);
+    w.close();
+  }
+  const CliResult r = run_millsim(d, "track " + d / "grey.mp4" + " --out " + d / "track.csv");
+  EXPECT_NE(r.rc, 0);
+  EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("no marker found in any of its 10 frames"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "track.csv"));
+  // The blue clip tracked with a yellow hue window finds nothing either.
+  write_clip(d / "clip.mp4", kFrames);
+  std::ofstream(d / "yellow.toml") << "hue_range = [40, 80]\n";
+  const CliResult y = run_millsim(d, "track " + d / "clip.mp4" + " --config " + d / "yellow.toml" + " --out " + d / "track.csv");
+  EXPECT_NE(y.rc, 0);
+  EXPECT_NE(y.err.find("hue window [40, 80]"), std::string::npos) << y.err;
+}
+
+TEST(VideoCli, WrongCalibrationFileIsAnError) {
+  TempDir d;
+  write_clip(d / "clip.mp4", 5);
+  std::ofstream(d / "singular.toml") << "calibration = [[0.001, 0.002, 0], [0.002, 0.004, 0]]\n";
+  std::ofstream(d / "short.toml") << "calibration = [[0.001, 0], [0, -0.001]]\n";
+  for (const std::string name : {"singular.toml", "short.toml", "missing.toml"}) {
+    const CliResult r = run_millsim(d, "track " + d / "clip.mp4" + " --config " + d / name + " --out " + d / "track.csv");
+    EXPECT_NE(r.rc, 0) << name;
+    EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+    EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(d / "track.csv"));
+  }
+}
