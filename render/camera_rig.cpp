@@ -96,7 +96,7 @@ void write_tracker_toml(const std::array<std::array<double, 3>, 2>& cal, double 
   std::snprintf(buf, sizeof buf,
                 "# Written by millsim render: the pinhole inverted in the plane z = %.6f m\n"
                 "# (the first instrumented body's marker, mean depth). Use: millsim track --config THIS\n"
-                "# Its marker's hue window; a second body's yellow marker is hue_range = [40, 80].\n"
+                "# Its marker's hue window; a second body's yellow marker is hue_range = [45, 75].\n"
                 "hue_range = [%g, %g]\n"
                 "calibration = [[%.9g, %.9g, %.9g], [%.9g, %.9g, %.9g]]\n",
                 z0, hue[0], hue[1], cal[0][0], cal[0][1], cal[0][2], cal[1][0], cal[1][1], cal[1][2]);

@@ -47,7 +47,7 @@ Projection project(const PinholeCamera& cam, const Vec3& p) {
 }
 
 std::array<double, 2> marker_hue_window(MarkerColour c) {
-  return c == MarkerColour::blue ? std::array<double, 2>{190, 260} : std::array<double, 2>{40, 80};
+  return c == MarkerColour::blue ? std::array<double, 2>{190, 260} : std::array<double, 2>{45, 75};
 }
 
 Marker make_marker(const SceneBody& b, int index, int nth) {

@@ -346,10 +346,10 @@ TEST(VideoCli, VideoWithoutTheMarkerIsAnError) {
   EXPECT_FALSE(fs::exists(d / "track.csv"));
   // The blue clip tracked with a yellow hue window finds nothing either.
   write_clip(d / "clip.mp4", kFrames);
-  std::ofstream(d / "yellow.toml") << "hue_range = [40, 80]\n";
+  std::ofstream(d / "yellow.toml") << "hue_range = [45, 75]\n";
   const CliResult y = run_millsim(d, "track " + d / "clip.mp4" + " --config " + d / "yellow.toml" + " --out " + d / "track.csv");
   EXPECT_NE(y.rc, 0);
-  EXPECT_NE(y.err.find("hue window [40, 80]"), std::string::npos) << y.err;
+  EXPECT_NE(y.err.find("hue window [45, 75]"), std::string::npos) << y.err;
 }
 
 TEST(VideoCli, WrongCalibrationFileIsAnError) {
