@@ -25,7 +25,7 @@ one() {  # tag binary scene options...
   out=$("$bin" render "$WORK/$scene.h5" --frames "$WORK/frames" "$@" 2>/dev/null)
   t1=$(date +%s.%N)
   n=$(echo "$out" | grep -o '[0-9]* frames' | head -1 | awk '{print $1}')
-  draw=$(echo "$out" | grep -o 'drawing alone [0-9.]*' | awk '{print $3}')
+  draw=$(echo "$out" | grep -o 'drawing alone [0-9.]*' | awk '{print $3}' || true)
   e2e=$(awk -v n="$n" -v a="$t0" -v b="$t1" 'BEGIN{printf "%.1f", n / (b - a)}')
   echo "$scene $tag: $n frames, end to end $e2e frames/s${draw:+, drawing alone $draw}"
   all["$scene $tag end-to-end"]+="$e2e "
@@ -36,8 +36,8 @@ for r in $(seq "$REPS"); do
   for s in lab-2d lab-3d; do
     one new "$MILLSIM" "$s"
     if [ -n "$BASELINE" ]; then
-      one baseline-default "$BASELINE" "$s"
-      one baseline-ss1 "$BASELINE" "$s" --supersample 1
+      one baseline-default "$BASELINE" "$s" --every 3   # about the camera rate: 100 Hz samples / 3
+      one baseline-ss1 "$BASELINE" "$s" --every 3 --supersample 1
     fi
   done
 done
