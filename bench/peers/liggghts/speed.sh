@@ -27,7 +27,10 @@ command -v liggghts >/dev/null || apt-get install -y liggghts
 command -v h5dump >/dev/null || apt-get install -y hdf5-tools
 mkdir -p "$WORK"
 RES="$WORK/speed.csv"
-[ -f "$RES" ] || echo "case,bodies,rep,code,driven_steps,wall_s,particle_steps_per_s" > "$RES"
+[ -f "$RES" ] || echo "case,bodies,rep,code,driven_steps,wall_s,particle_steps_per_s,cpu_s,particle_steps_per_cpu_s" > "$RES"
+# each command timed by /usr/bin/time (wall, user, system): on a shared machine the CPU time
+# (user + system) of the driven phase is the steadier figure; both are reported
+T() { local out="$1"; shift; /usr/bin/time -f "%e %U %S" -o "$out" "$@"; }
 
 for CASE in "${CASES[@]}"; do
     case "$CASE" in
@@ -58,12 +61,15 @@ EOF
     "$MILLSIM" run "$SCENE" -o "$START" -q --duration 0.01 --set simulation.settle_time="$SETTLE" "${SETS[@]}" \
         > "$WORK/${CASE}_start.log"
     "$PY" "$HERE/make_input.py" "$SCENE" "$START" "$WORK/lg_$CASE" --duration "$DRIVEN" > /dev/null
+    # the same input run for 1 step: LIGGGHTS' set-up (mesh import, neighbour lists) alone
+    sed 's/^run .*/run 1/' "$WORK/lg_$CASE/in.mill" > "$WORK/lg_$CASE/in.setup"
     for r in $(seq 1 "$REPS"); do
-        "$MILLSIM" run "$SCENE" -o "$WORK/${CASE}_m.h5" -q --duration 0.01 --set simulation.settle_time="$SETTLE" \
-            "${SETS[@]}" > "$WORK/${CASE}_settle_$r.log"
-        "$MILLSIM" run "$SCENE" -o "$WORK/${CASE}_m.h5" -q --duration "$DRIVEN" --set simulation.settle_time="$SETTLE" \
-            "${SETS[@]}" > "$WORK/${CASE}_full_$r.log"
-        ( cd "$WORK/lg_$CASE" && liggghts -in in.mill -log "log_$r.liggghts" > "screen_$r.txt" 2>&1 )
+        T "$WORK/${CASE}_settle_$r.time" "$MILLSIM" run "$SCENE" -o "$WORK/${CASE}_m.h5" -q --duration 0.01 \
+            --set simulation.settle_time="$SETTLE" "${SETS[@]}" > "$WORK/${CASE}_settle_$r.log"
+        T "$WORK/${CASE}_full_$r.time" "$MILLSIM" run "$SCENE" -o "$WORK/${CASE}_m.h5" -q --duration "$DRIVEN" \
+            --set simulation.settle_time="$SETTLE" "${SETS[@]}" > "$WORK/${CASE}_full_$r.log"
+        ( cd "$WORK/lg_$CASE" && T "setup_$r.time" liggghts -in in.setup -log "log_setup_$r.liggghts" > /dev/null 2>&1 &&
+          T "full_$r.time" liggghts -in in.mill -log "log_$r.liggghts" > "screen_$r.txt" 2>&1 )
         "$PY" - "$WORK" "$CASE" "$r" "$RES" <<'EOF'
 import re, sys
 w, case, r, res = sys.argv[1:]
@@ -77,16 +83,22 @@ ws, ss, n = wall("%s/%s_settle_%s.log" % (w, case, r))
 wf, sf, _ = wall("%s/%s_full_%s.log" % (w, case, r))
 steps = sf - ss
 m_rate = n * steps / (wf - ws)
+def cpu(fn):
+    e, u, s_ = open(fn).read().split()[-3:]
+    return float(u) + float(s_)
+mc = cpu("%s/%s_full_%s.time" % (w, case, r)) - cpu("%s/%s_settle_%s.time" % (w, case, r))
+lc = cpu("%s/lg_%s/full_%s.time" % (w, case, r)) - cpu("%s/lg_%s/setup_%s.time" % (w, case, r))
 lg = open("%s/lg_%s/log_%s.liggghts" % (w, case, r)).read()
 m = re.search(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", lg)
 ls, lsteps, la = float(m.group(1)), int(m.group(2)), int(m.group(3))
 l_rate = la * lsteps / ls
 with open(res, "a") as f:
-    f.write("%s,%d,%s,millsim,%d,%.3f,%.6g\n" % (case, n, r, steps, wf - ws, m_rate))
-    f.write("%s,%d,%s,liggghts,%d,%.3f,%.6g\n" % (case, la, r, lsteps, ls, l_rate))
+    f.write("%s,%d,%s,millsim,%d,%.3f,%.6g,%.3f,%.6g\n" % (case, n, r, steps, wf - ws, m_rate, mc, n * steps / mc))
+    f.write("%s,%d,%s,liggghts,%d,%.3f,%.6g,%.3f,%.6g\n" % (case, la, r, lsteps, ls, l_rate, lc, la * lsteps / lc))
 print("%s rep %s: %d bodies; millsim %d driven steps in %.2f s (%.3g p-s/s; whole %.2f - settle %.2f); "
-      "LIGGGHTS %d steps in %.2f s (%.3g p-s/s); ratio %.2f" % (case, r, n, steps, wf - ws, m_rate, wf, ws,
-                                                               lsteps, ls, l_rate, m_rate / l_rate))
+      "LIGGGHTS %d steps in %.2f s (%.3g p-s/s); ratio %.2f; CPU s: millsim %.2f, LIGGGHTS %.2f, ratio %.2f"
+      % (case, r, n, steps, wf - ws, m_rate, wf, ws, lsteps, ls, l_rate, m_rate / l_rate, mc, lc,
+         (n * steps / mc) / (la * lsteps / lc)))
 EOF
     done
 done
@@ -95,13 +107,15 @@ import csv, statistics, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 print("%-8s %7s %5s %24s %24s %20s" % ("case", "bodies", "reps", "millsim p-s/s (range)", "LIGGGHTS p-s/s (range)",
                                          "ratio median (range)"))
-for case in dict.fromkeys(r["case"] for r in rows):
-    m = {r["rep"]: float(r["particle_steps_per_s"]) for r in rows if r["case"] == case and r["code"] == "millsim"}
-    l = {r["rep"]: float(r["particle_steps_per_s"]) for r in rows if r["case"] == case and r["code"] == "liggghts"}
+for case, col in ((c, k) for k in ("particle_steps_per_s", "particle_steps_per_cpu_s")
+                   for c in dict.fromkeys(r["case"] for r in rows)):
+    m = {r["rep"]: float(r[col]) for r in rows if r["case"] == case and r["code"] == "millsim"}
+    l = {r["rep"]: float(r[col]) for r in rows if r["case"] == case and r["code"] == "liggghts"}
     reps = sorted(set(m) & set(l))
     ratio = [m[k] / l[k] for k in reps]
     n = [r["bodies"] for r in rows if r["case"] == case][0]
     f = lambda v: "%.3g (%.3g-%.3g)" % (statistics.median(v), min(v), max(v))
-    print("%-8s %7s %5d %24s %24s %20s" % (case, n, len(reps), f([m[k] for k in reps]), f([l[k] for k in reps]),
-                                            "%.2f (%.2f-%.2f)" % (statistics.median(ratio), min(ratio), max(ratio))))
+    print("%-8s %7s %5d %24s %24s %20s %s" % (case, n, len(reps), f([m[k] for k in reps]), f([l[k] for k in reps]),
+                                            "%.2f (%.2f-%.2f)" % (statistics.median(ratio), min(ratio), max(ratio)),
+                                            "wall" if col == "particle_steps_per_s" else "CPU"))
 EOF
