@@ -1,5 +1,5 @@
 // millsim track FRAMES --out track.csv [--config tracker.toml]
-// [--corrections FILE] [--fps HZ]: follows the colour marker through a folder of
+// [--corrections FILE] [--fps HZ] [--rim-calibration R_M]: follows the colour marker through a folder of
 // PNG frames or a video file (docs/tracker.md) and writes a lab-format track.csv.
 #include <cstdio>
 #include <memory>
@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "tracker/colour_tracker.hpp"
 #include "tracker/open_frame_source.hpp"
+#include "tracker/rim_calibration.hpp"
 #include "tracker/track_writer.hpp"
 
 namespace millsim::apps {
@@ -16,7 +17,7 @@ namespace millsim::apps {
 void add_track_command(CLI::App& app) {
   struct Args {
     std::string frames, out, config, corrections;
-    std::optional<double> fps;
+    std::optional<double> fps, rim;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("track", "Track a colour marker through a folder of PNG frames or a video");
@@ -28,9 +29,13 @@ void add_track_command(CLI::App& app) {
   cmd->add_option("--corrections", a->corrections, "Hand corrections, CSV frame,x_px,y_px");
   cmd->add_option("--fps", a->fps,
                   "Frame rate in Hz, t = frame / fps (default: 30 for a folder, the file's timestamps for a video)");
+  cmd->add_option("--rim-calibration", a->rim,
+                  "Calibrate from the mill rim in the first frame, whose radius is this (m, e.g. 0.762); "
+                  "replaces the config's calibration")
+      ->check(CLI::PositiveNumber);
   cmd->callback([a] {
     using namespace tracker;
-    const TrackerConfig cfg = a->config.empty() ? TrackerConfig{} : read_tracker_config(a->config);
+    TrackerConfig cfg = a->config.empty() ? TrackerConfig{} : read_tracker_config(a->config);
     const Corrections corr = a->corrections.empty() ? Corrections{} : read_corrections(a->corrections);
     const std::unique_ptr<FrameSource> src = open_frame_source(a->frames, a->fps);
     // The loop of track(), so that a correction beyond the last frame (a video's
@@ -39,7 +44,25 @@ void add_track_command(CLI::App& app) {
     std::vector<FrameResult> r;
     Image img;
     double t = 0;
-    while (src->next(img, t)) r.push_back(tracker.process(img, t));
+    bool first = true;
+    while (src->next(img, t)) {
+      if (first && a->rim) {
+        RimFit fit;
+        try {
+          fit = fit_rim(img);
+        } catch (const InputError& e) {
+          throw InputError(src->frame_name() + ": " + e.what());
+        }
+        cfg.calibration = rim_calibration(fit, *a->rim);
+        tracker = ColourTracker(cfg, corr);
+        std::printf("millsim track: rim in %s: centre (%.2f, %.2f) px, radius %.2f px (%d edge points, rms %.2f px): "
+                    "%.4f mm/px\n",
+                    src->frame_name().c_str(), fit.u0, fit.v0, fit.radius_px, fit.points, fit.rms_px,
+                    1e3 * *a->rim / fit.radius_px);
+      }
+      first = false;
+      r.push_back(tracker.process(img, t));
+    }
     if (!corr.empty() && corr.rbegin()->first >= static_cast<int>(r.size()))
       throw InputError(a->corrections + ": frame " + std::to_string(corr.rbegin()->first) + " is beyond the last frame (" +
                        std::to_string(static_cast<int>(r.size()) - 1) + ") of " + a->frames);

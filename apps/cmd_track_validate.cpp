@@ -19,6 +19,7 @@ void add_track_validate_command(CLI::App& app) {
   struct Args {
     std::string run, degrade, json, annotate, body, video, size = "640x480";
     double from = -1e300, to = 1e300, fps = 30;
+    bool rim = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("track-validate", "Render, encode and track a run; compare the track with the ground truth");
@@ -32,6 +33,8 @@ void add_track_validate_command(CLI::App& app) {
   cmd->add_option("--fps", a->fps, "Camera rate, frames/s")->capture_default_str();
   cmd->add_option("--from", a->from, "First frame time, s");
   cmd->add_option("--to", a->to, "Last frame time, s");
+  cmd->add_flag("--rim-calibration", a->rim,
+                "Calibrate from the mill rim in the first frame (the lab's way) instead of the camera's pinhole");
   cmd->callback([a] {
     using namespace render;
     ValidationOptions o;
@@ -45,6 +48,7 @@ void add_track_validate_command(CLI::App& app) {
     o.body = a->body;
     o.video = a->video;
     o.annotate_dir = a->annotate;
+    o.rim_calibration = a->rim;
     const RunData run = read_run(a->run);
     double mass = 0;
     {
@@ -77,7 +81,9 @@ void add_track_validate_command(CLI::App& app) {
     j["max_px"] = r.max_px;
     j["rmse_mm"] = r.rmse_mm;
     j["p95_mm"] = r.p95_mm;
+    j["calibration"] = a->rim ? "rim" : "pinhole";
     j["calibration_plane_z_m"] = r.calibration_plane_z;
+    if (a->rim) j["rim_fit"] = {{"u0_px", r.rim_u0}, {"v0_px", r.rim_v0}, {"radius_px", r.rim_radius_px}, {"rms_px", r.rim_rms_px}};
     for (const auto& [name, m] : {std::pair{"E_k", r.E_k}, std::pair{"E_p", r.E_p}})
       j[name] = {{"tracked_mean_J", m.tracked_mean}, {"tracked_std_J", m.tracked_std}, {"true_mean_J", m.true_mean},
                  {"true_std_J", m.true_std}, {"mean_rel_diff", m.mean_rel_diff}, {"samples", m.samples}};

@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "tracker/png_io.hpp"
+#include "tracker/rim_calibration.hpp"
 #include "tracker/video_source.hpp"
 #include "video_writer.hpp"
 
@@ -145,9 +146,19 @@ ValidationResult validate_tracking(const RunData& run, double body_mass, const V
     tracker::ColourTracker tr(cfg);
     tracker::Image img;
     double t = 0;
+    bool first = true;
     const auto t0 = std::chrono::steady_clock::now();
     double tracking_s = 0;
     while (src.next(img, t)) {
+      if (first && opt.rim_calibration) {
+        const tracker::RimFit fit = tracker::fit_rim(img);
+        cfg.calibration = tracker::rim_calibration(fit, run.mill_radius);
+        tr = tracker::ColourTracker(cfg);
+        res.rim_u0 = fit.u0, res.rim_v0 = fit.v0, res.rim_radius_px = fit.radius_px;
+        res.rim_rms_px = fit.rms_px;
+        res.calibration_plane_z = run.mill_length;
+      }
+      first = false;
       const auto p0 = std::chrono::steady_clock::now();
       const tracker::FrameResult r = tr.process(img, t);
       tracking_s += seconds_since(p0);

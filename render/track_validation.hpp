@@ -18,6 +18,9 @@ struct ValidationOptions {
   std::string video;            // where the footage goes; "" = a temporary file, removed
   std::string annotate_dir;     // PNGs with true and tracked centres; "" = none
   int annotate_frames = 4;      // evenly spaced, plus the frame with the largest error
+  // false: the pinhole inverted in the marker's mean plane; true: the lab's way
+  // without a target, the rim fitted in the first frame (radius = the mill's).
+  bool rim_calibration = false;
 };
 
 struct MomentPair {
@@ -32,7 +35,8 @@ struct ValidationResult {
   double detection_rate = 0;  // found_visible / visible_frames
   double rmse_px = 0, p95_px = 0, max_px = 0;
   double rmse_mm = 0, p95_mm = 0;  // calibrated track against the true marker centre (x, y)
-  double calibration_plane_z = 0;  // m
+  double calibration_plane_z = 0;  // m; the front face with the rim calibration
+  double rim_u0 = 0, rim_v0 = 0, rim_radius_px = 0, rim_rms_px = 0;  // the rim fit, when used
   MomentPair E_k, E_p;              // J
   double render_fps = 0;            // frames/s, drawing and encoding
   double decode_track_fps = 0;      // frames/s, decoding and tracking

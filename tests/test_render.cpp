@@ -9,11 +9,13 @@
 #include <cstdlib>
 #include <memory>
 
+#include "core/error.hpp"
 #include "render/frame_scene.hpp"
 #include "render/ground_truth.hpp"
 #include "render/osmesa_renderer.hpp"
 #include "tracker/colour_tracker.hpp"
 #include "tracker/png_io.hpp"
+#include "tracker/rim_calibration.hpp"
 
 using namespace millsim;
 using namespace millsim::render;
@@ -245,4 +247,27 @@ TEST(RenderFrame, OcclusionHidesTheMarker) {
   s.bodies[1].position = Vec3(0.1, -0.3, 0.03);  // behind
   r.render(s);
   EXPECT_DOUBLE_EQ(r.visible_fraction(s, s.markers[0]), 1.0);
+}
+
+TEST(RenderFrame, RimCalibrationFindsTheProjectedFrontRim) {
+  // The shell's front edge (radius 0.762 m at z = 0.3) projects to a circle of
+  // fx R / D px around the principal point; the fit recovers it from the frame.
+  OsMesaRenderer r(640, 480);
+  const FrameScene s = small_scene(640, 480, Vec3(0.2, -0.55, 0.15));
+  const tracker::Image img = r.render(s);
+  const tracker::RimFit fit = tracker::fit_rim(img);
+  const double D = s.camera.position.z() - 0.3, want = s.camera.fx * 0.762 / D;
+  EXPECT_NEAR(fit.u0, s.camera.cx, 0.1);
+  EXPECT_NEAR(fit.v0, s.camera.cy, 0.1);
+  EXPECT_NEAR(fit.radius_px, want, 0.1);
+  EXPECT_GT(fit.points, 600);
+  // The calibration maps a point of the rim plane to its mill coordinates.
+  const auto c = tracker::rim_calibration(fit, 0.762);
+  const Projection q = project(s.camera, Vec3(0.5, -0.4, 0.3));
+  EXPECT_NEAR(c[0][0] * q.u + c[0][1] * q.v + c[0][2], 0.5, 0.5e-3);
+  EXPECT_NEAR(c[1][0] * q.u + c[1][1] * q.v + c[1][2], -0.4, 0.5e-3);
+  // A frame without a dark surround has no rim.
+  tracker::Image grey(320, 240);
+  std::fill(grey.rgb.begin(), grey.rgb.end(), 128);
+  EXPECT_THROW(tracker::fit_rim(grey), InputError);
 }

@@ -217,6 +217,18 @@ TEST_F(TrackValidate, RenderCliWritesVideoFramesAndSidecarsCompletely) {
   std::stringstream(row) >> t >> c1 >> x >> c2 >> y;
   EXPECT_LT(std::hypot(x, y), 0.762);
   EXPECT_GT(std::hypot(x, y), 0.3);
+  // The same from the rim fitted in the first frame, without the written calibration.
+  const fs::path rim_track = work_dir() / "rim.csv";
+  ASSERT_EQ(sh(std::string(MILLSIM_BINARY) + " track " + video.string() + " --rim-calibration 0.762 --out " +
+               rim_track.string() + " > /dev/null 2>&1"),
+            0);
+  std::ifstream rin(rim_track);
+  std::getline(rin, header);
+  std::getline(rin, row);
+  double t2, x2, y2;
+  std::stringstream(row) >> t2 >> c1 >> x2 >> c2 >> y2;
+  EXPECT_NEAR(x2, x, 0.004);  // the rim plane lies 3 mm in front of the marker's: 0.2 % of scale
+  EXPECT_NEAR(y2, y, 0.004);
   // A folder that is not a render's is not replaced.
   fs::create_directories(work_dir() / "mine");
   std::ofstream(work_dir() / "mine" / "notes.txt") << "keep";
