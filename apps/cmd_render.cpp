@@ -45,33 +45,32 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("run", a->run, "Run file (HDF5) written by millsim run")->required();
   cmd->add_option("--out", a->out, "Video file to write (.mp4: H.264; .mkv, .avi)");
   cmd->add_option("--frames", a->frames, "Folder to write frame_NNNNN.png, ground_truth.csv, camera.csv, tracker.toml");
-  cmd->add_option("--size", a->size, "Image size WxH in px")->capture_default_str();
-  cmd->add_option("--fps", a->fps, "Camera rate, frames/s")->capture_default_str();
+  cmd->add_option("--size", a->size, "Image size WxH in px (default: the scene's [camera])");
+  cmd->add_option("--fps", a->fps, "Camera rate, frames/s (default: the scene's [camera])");
   cmd->add_option("--from", a->from, "First frame time, s (default: the run's first sample)");
   cmd->add_option("--to", a->to, "Last frame time, s (default: the run's last sample)");
   cmd->add_option("--degrade", a->degrade, "Lab-camera degradations: blur[=S],exposure[=G],white[=R:G:B],noise[=SIGMA],compress[=CRF]");
-  cmd->add_option("--distance", a->distance, "Camera distance in front of the mill's front face, m")
-      ->capture_default_str()
+  cmd->add_option("--distance", a->distance, "Camera distance in front of the mill's front face, m (default: the scene's)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--supersample", a->supersample, "Anti-aliasing: k x k samples a pixel")
-      ->capture_default_str()
+  cmd->add_option("--supersample", a->supersample, "Anti-aliasing: k x k samples a pixel (default: the scene's)")
       ->check(CLI::Range(1, 8));
   cmd->add_flag("--no-shadows", a->no_shadows, "Skip the shadow map (faster)");
-  cmd->callback([a] {
+  cmd->callback([a, cmd] {
     using namespace render;
     if (a->out.empty() && a->frames.empty()) throw InputError("render: give --out VIDEO and/or --frames DIR");
-    RigOptions o;
+    const RunData run = read_run(a->run);
+    // The run's [camera], then what the command line gives.
+    RigOptions o = rig_options(run);
     char tail = 0;
-    if (std::sscanf(a->size.c_str(), "%dx%d%c", &o.width, &o.height, &tail) != 2)
+    if (cmd->count("--size") && std::sscanf(a->size.c_str(), "%dx%d%c", &o.width, &o.height, &tail) != 2)
       throw InputError("--size " + a->size + ": expected WxH, e.g. 640x480");
-    o.fps = a->fps;
+    if (cmd->count("--fps")) o.fps = a->fps;
+    if (cmd->count("--distance")) o.distance = a->distance;
+    if (cmd->count("--supersample")) o.render.supersample = a->supersample;
+    if (a->no_shadows) o.render.shadows = false;
     o.from = a->from;
     o.to = a->to;
-    o.distance = a->distance;
-    o.render.supersample = a->supersample;
-    o.render.shadows = !a->no_shadows;
     o.degrade = parse_degradations(a->degrade);
-    const RunData run = read_run(a->run);
     CameraRig rig(run, o);
     const std::size_t n = rig.times().size();
 

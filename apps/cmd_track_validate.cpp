@@ -29,19 +29,21 @@ void add_track_validate_command(CLI::App& app) {
   cmd->add_option("--annotate", a->annotate, "Folder for a few frames with the true (green) and tracked (red) centres");
   cmd->add_option("--body", a->body, "Instrumented body to track (default: the first)");
   cmd->add_option("--video", a->video, "Keep the rendered video here (default: a temporary file)");
-  cmd->add_option("--size", a->size, "Image size WxH in px")->capture_default_str();
-  cmd->add_option("--fps", a->fps, "Camera rate, frames/s")->capture_default_str();
+  cmd->add_option("--size", a->size, "Image size WxH in px (default: the scene's [camera])");
+  cmd->add_option("--fps", a->fps, "Camera rate, frames/s (default: the scene's [camera])");
   cmd->add_option("--from", a->from, "First frame time, s");
   cmd->add_option("--to", a->to, "Last frame time, s");
   cmd->add_flag("--rim-calibration", a->rim,
                 "Calibrate from the mill rim in the first frame (the lab's way) instead of the camera's pinhole");
-  cmd->callback([a] {
+  cmd->callback([a, cmd] {
     using namespace render;
+    const RunData run = read_run(a->run);
     ValidationOptions o;
+    o.rig = rig_options(run);  // the run's [camera], then the command line
     char tail = 0;
-    if (std::sscanf(a->size.c_str(), "%dx%d%c", &o.rig.width, &o.rig.height, &tail) != 2)
+    if (cmd->count("--size") && std::sscanf(a->size.c_str(), "%dx%d%c", &o.rig.width, &o.rig.height, &tail) != 2)
       throw InputError("--size " + a->size + ": expected WxH, e.g. 640x480");
-    o.rig.fps = a->fps;
+    if (cmd->count("--fps")) o.rig.fps = a->fps;
     o.rig.from = a->from;
     o.rig.to = a->to;
     o.rig.degrade = parse_degradations(a->degrade);
@@ -49,7 +51,6 @@ void add_track_validate_command(CLI::App& app) {
     o.video = a->video;
     o.annotate_dir = a->annotate;
     o.rim_calibration = a->rim;
-    const RunData run = read_run(a->run);
     double mass = 0;
     {
       io::H5Reader h(a->run);
@@ -67,8 +68,8 @@ void add_track_validate_command(CLI::App& app) {
     j["run"] = a->run;
     j["body"] = r.body;
     j["degrade"] = a->degrade.empty() ? "none" : a->degrade;
-    j["size"] = a->size;
-    j["fps"] = a->fps;
+    j["size"] = std::to_string(o.rig.width) + "x" + std::to_string(o.rig.height);
+    j["fps"] = o.rig.fps;
     j["encoder"] = r.encoder;
     j["frames"] = r.frames;
     j["visible_frames"] = r.visible_frames;

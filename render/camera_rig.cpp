@@ -17,8 +17,8 @@ PinholeCamera rig_camera(const RunData& run, const RigOptions& o) {
   for (const MillPart& p : run.parts)
     if (p.mesh && p.kind == PartKind::shell)
       for (const Vec3& v : p.mesh->vertices) frame_r = std::max(frame_r, std::hypot(v.x(), v.y()));
-  return camera_from_hfov(o.width, o.height, framing_hfov(o.width, o.height, frame_r, o.distance), o.distance,
-                          run.mill_length);
+  const double hfov = o.hfov_deg > 0 ? o.hfov_deg * M_PI / 180 : framing_hfov(o.width, o.height, frame_r, o.distance);
+  return camera_from_hfov(o.width, o.height, hfov, o.distance, run.mill_length);
 }
 
 // Writes text through a temporary name, so a reader never sees half a file.
@@ -35,6 +35,18 @@ void write_atomic(const std::string& path, const std::string& text) {
 }
 
 }  // namespace
+
+RigOptions rig_options(const RunData& run) {
+  RigOptions o;
+  o.width = run.camera.width;
+  o.height = run.camera.height;
+  o.fps = run.camera.fps;
+  o.distance = run.camera.distance;
+  o.hfov_deg = run.camera.hfov_deg;
+  o.render.supersample = run.camera.supersample;
+  o.render.shadows = run.camera.shadows != 0;
+  return o;
+}
 
 CameraRig::CameraRig(const RunData& run, RigOptions opt)
     : run_(run), opt_(opt), cam_(rig_camera(run, opt)), renderer_(opt.width, opt.height, opt.render) {

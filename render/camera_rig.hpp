@@ -19,9 +19,13 @@ struct RigOptions {
   double fps = 30;                       // Hz, camera rate
   double from = -1e300, to = 1e300;      // s, clamped to the run's span
   double distance = 1.5;                 // m, camera in front of the mill's front face
+  double hfov_deg = 0;                   // 0: the shell fills 90 % of the shorter side
   RenderOptions render;
   Degradation degrade;
 };
+
+// The run's own [camera] (its resolved scene) as rig options.
+RigOptions rig_options(const RunData& run);
 
 struct RigFrame {
   int index = 0;

@@ -112,6 +112,25 @@ std::vector<PartSpec> parse_mill_parts(const std::string& toml_text, const std::
   return out;
 }
 
+FilmCameraSpec parse_film_camera(const std::string& toml_text, const std::string& source_name) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(source_name + ": resolved scene: " + std::string(e.description()));
+  }
+  FilmCameraSpec c;
+  const auto t = root["camera"];
+  c.width = static_cast<int>(t["width"].value_or<int64_t>(c.width));
+  c.height = static_cast<int>(t["height"].value_or<int64_t>(c.height));
+  c.fps = t["fps"].value_or(c.fps);
+  c.distance = t["distance"].value_or(c.distance);
+  c.hfov_deg = t["hfov_deg"].value_or(c.hfov_deg);
+  c.supersample = static_cast<int>(t["supersample"].value_or<int64_t>(c.supersample));
+  c.shadows = static_cast<int>(t["shadows"].value_or<int64_t>(c.shadows));
+  return c;
+}
+
 RunData read_run(const std::string& file) {
   if (!std::filesystem::exists(file)) throw InputError(file + ": no such run file");
   io::H5Reader h(file);
@@ -159,6 +178,7 @@ RunData read_run(const std::string& file) {
   const std::string scene = h.attr_string("/", "scene");
   const std::string scene_path = h.attr_string("/", "scene_path");
   const std::string base = std::filesystem::path(scene_path).parent_path().string();
+  r.camera = parse_film_camera(scene, file + " (scene " + scene_path + ")");
   for (const PartSpec& p : parse_mill_parts(scene, base.empty() ? "." : base, file + " (scene " + scene_path + ")")) {
     MillPart part;
     part.name = p.name;

@@ -17,6 +17,7 @@
 
 #include "core/types.hpp"
 #include "geometry/triangle_mesh.hpp"
+#include "model/film_camera.hpp"
 
 namespace millsim::render {
 
@@ -110,6 +111,7 @@ struct RunData {
   std::vector<double> position;     // [T, N, 3]
   std::vector<double> orientation;  // [T, N, 4] w, x, y, z
   std::vector<MillPart> parts;      // loaded through the run's resolved scene
+  FilmCameraSpec camera;            // the scene's [camera] (defaults for runs without one)
   std::size_t samples() const { return time.size(); }
   std::size_t bodies() const { return names.size(); }
 };
@@ -128,6 +130,8 @@ struct PartSpec {
 std::vector<PartSpec> parse_mill_parts(const std::string& toml_text, const std::string& base_dir,
                                        const std::string& source_name);
 PartKind part_kind(const std::string& name, const std::string& material);
+// The resolved scene's [camera] table; its defaults where a key is absent.
+FilmCameraSpec parse_film_camera(const std::string& toml_text, const std::string& source_name);
 
 // The scene at output sample `sample` (0-based), with the given camera.
 FrameScene build_frame_scene(const RunData& run, std::size_t sample, const PinholeCamera& cam);

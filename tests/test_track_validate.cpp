@@ -237,3 +237,33 @@ TEST_F(TrackValidate, RenderCliWritesVideoFramesAndSidecarsCompletely) {
             0);
   EXPECT_TRUE(fs::exists(work_dir() / "mine" / "notes.txt"));
 }
+
+TEST(CameraTable, TheScenesCameraSetsTheFootageAndBadValuesAreRefused) {
+  const fs::path d = fs::temp_directory_path() / ("millsim_camtable_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  const std::string scene = std::string(MILLSIM_SOURCE_DIR) + "/scenes/lab-2d.toml";
+  const std::string run = (d / "r.h5").string();
+  ASSERT_EQ(sh(std::string(MILLSIM_BINARY) + " run " + scene + " --duration 0.5 --quiet -o " + run +
+               " --set simulation.settle_time=0.1 --set camera.width=320 --set camera.height=240 --set camera.fps=10"
+               " > /dev/null 2>&1"),
+            0);
+  const RunData r = read_run(run);
+  EXPECT_EQ(r.camera.width, 320);
+  EXPECT_DOUBLE_EQ(r.camera.fps, 10);
+  const RigOptions o = rig_options(r);
+  CameraRig rig(r, o);
+  EXPECT_EQ(rig.camera().width, 320);
+  // Frames at 0, 0.1, ... up to the last output sample (just short of 0.5 s: whole steps).
+  EXPECT_EQ(rig.times().size(), static_cast<std::size_t>(std::floor(r.time.back() * 10 + 1e-9)) + 1);
+  EXPECT_EQ(rig.times().size(), 5u);
+  const RigFrame f = rig.frame(0);
+  EXPECT_EQ(f.image.width, 320);
+  EXPECT_EQ(f.image.height, 240);
+  const fs::path err = d / "err.txt";
+  EXPECT_NE(sh(std::string(MILLSIM_BINARY) + " run " + scene + " --duration 0.1 --quiet -o " + (d / "bad.h5").string() +
+               " --set camera.width=321 > /dev/null 2> " + err.string()),
+            0);
+  EXPECT_NE(slurp(err).find("camera.width"), std::string::npos) << slurp(err);
+  EXPECT_FALSE(fs::exists(d / "bad.h5"));
+  fs::remove_all(d);
+}

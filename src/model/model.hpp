@@ -10,6 +10,7 @@
 #include "contact/contact_law.hpp"
 #include "model/body.hpp"
 #include "model/drive.hpp"
+#include "model/film_camera.hpp"
 #include "model/instrument_spec.hpp"
 #include "model/interaction.hpp"
 #include "model/mesh_part.hpp"
@@ -36,6 +37,7 @@ struct MillModel {
   std::vector<PairParams> pairs;   // materials.size()^2, symmetric
   std::shared_ptr<const ContactLaw> law;
   std::vector<InstrumentSpec> instruments;  // one per instrumented body that carries any
+  FilmCameraSpec camera;                    // how the run is filmed (render only)
   int lifters = 0;                 // informational (spectra, lab metadata): lifter count of the mesh
   double merge_cos = 0.9962;       // cos(5 deg): contacts with one mesh part closer than this merge
 

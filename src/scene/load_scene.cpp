@@ -271,6 +271,23 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
 
   m.backend = backend == "bullet" ? CollisionBackend::Bullet : CollisionBackend::Analytic;
 
+  // Read here (with its defaults written back) so that the run file's resolved
+  // scene says how the run is filmed; the renderer reads it from there.
+  const TableReader cam = top.table("camera");
+  FilmCameraSpec& fc = m.camera;
+  fc.width = static_cast<int>(cam.integer("width", fc.width));
+  fc.height = static_cast<int>(cam.integer("height", fc.height));
+  if (fc.width < 16 || fc.height < 16 || fc.width > 8192 || fc.height > 8192 || fc.width % 2 || fc.height % 2)
+    cam.fail(fc.width < 16 || fc.width > 8192 || fc.width % 2 ? "width" : "height",
+             "must be an even number of px in 16..8192 (H.264 takes even sizes)");
+  fc.fps = cam.in_range("fps", 0.1, 1e4, fc.fps);
+  fc.distance = cam.in_range("distance", 0.01, 100.0, fc.distance);
+  fc.hfov_deg = cam.in_range("hfov_deg", 0.0, 170.0, fc.hfov_deg);
+  fc.supersample = static_cast<int>(cam.integer("supersample", fc.supersample));
+  if (fc.supersample < 1 || fc.supersample > 8) cam.fail("supersample", "must be 1..8");
+  fc.shadows = static_cast<int>(cam.integer("shadows", fc.shadows));
+  if (fc.shadows != 0 && fc.shadows != 1) cam.fail("shadows", "must be 0 or 1");
+
   reject_unknown_keys(root, ctx);
   try {
     compile_model(m, step);
