@@ -2,6 +2,8 @@
 // anti-aliased discs drawn by supersampling over a noisy background, so the true
 // centre is known to far better than the 0.05 px the centroid must reach.
 #include <gtest/gtest.h>
+
+#include "temp_dir.hpp"
 #include <png.h>
 #include <unistd.h>
 
@@ -28,19 +30,7 @@ namespace {
 
 constexpr std::uint8_t kBlue[3] = {30, 80, 220};  // the lab's blue patch, roughly
 
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& tag) {
-    path = fs::temp_directory_path() / ("millsim-tracker-" + tag + "-" + std::to_string(::getpid()));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string operator/(const std::string& name) const { return (path / name).string(); }
-};
+using millsim::test::TempDir;
 
 // Uniform grey +- noise per channel, from a fixed seed.
 Image background(int w, int h, int grey, int noise, unsigned seed = 12345) {

@@ -3,6 +3,8 @@
 // frame count, times and centroid; the writer is deterministic and leaves no
 // partial file; bad files are one-line errors naming the file.
 #include <gtest/gtest.h>
+
+#include "temp_dir.hpp"
 #include <unistd.h>
 
 #include <cmath>
@@ -30,20 +32,7 @@ constexpr double kRadius = 8;
 constexpr std::uint8_t kBlue[3] = {30, 80, 220};  // the lab's blue patch, roughly
 constexpr std::uint8_t kGrey = 128;
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("millsim-video-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string operator/(const std::string& name) const { return (path / name).string(); }
-};
+using millsim::test::TempDir;
 
 // Disc centre in frame k: 2 px a frame to the right, off the pixel grid.
 std::array<double, 2> truth(int k) { return {30.3 + 2 * k, 60.4}; }
