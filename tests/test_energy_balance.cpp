@@ -1,4 +1,5 @@
-// Claim 7: on lab-2d over 10 s, for every torque model, the drive's work equals
+// Claim 7: on lab-2d over 10 s, for every torque model (and the LIGGGHTS-style
+// tangential law), the drive's work equals
 // the change of kinetic + potential + stored elastic energy plus what the
 // contacts dissipated, within 1 % of the work.
 #include <gtest/gtest.h>
@@ -41,7 +42,8 @@ INSTANTIATE_TEST_SUITE_P(
                       std::vector<std::string>{"contact.rolling=\"constant\"", "interactions.0.rolling_friction=0.05",
                                                "interactions.1.rolling_friction=0.05"},
                       std::vector<std::string>{"contact.rolling=\"epsd\"", "interactions.0.rolling_friction=0.05",
-                                               "interactions.1.rolling_friction=0.05"}));
+                                               "interactions.1.rolling_friction=0.05"},
+                      std::vector<std::string>{"contact.tangential=\"spring_cap\""}));
 
 }  // namespace
 }  // namespace millsim::test

@@ -1,0 +1,123 @@
+// The two tangential laws on single contacts, against what each defines:
+// "history" caps spring + dashpot at mu |f_n| (Coulomb's law as written, LAMMPS
+// gran/hooke/history); "spring_cap" tests the spring alone and lets the dashpot
+// act uncapped while the contact sticks (LIGGGHTS 3.x tangential_model_history.h).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "contact/registry.hpp"
+
+namespace millsim::test {
+namespace {
+
+std::unique_ptr<TangentialModel> model(const std::string& name) {
+  // Plain dashpots (exact_damping = 0) so c_t = 2 zeta_t sqrt(m_eff kt) exactly.
+  auto m = make_model<TangentialModel>(name, [](const std::string& key, double fallback) {
+    return key == "exact_damping" ? 0.0 : fallback;
+  });
+  EXPECT_NE(m, nullptr) << name;
+  return m;
+}
+
+PairParams params() {
+  PairParams p;
+  p.kn = 1e4;
+  p.kt = 1e4;
+  p.zeta_t = 0.4;
+  p.mu = 0.3;
+  return p;
+}
+
+ContactKinematics sliding_along_x(double vt, double dt) {
+  ContactKinematics k;
+  k.n = Vec3(0, 0, 1);
+  k.vt = Vec3(vt, 0, 0);
+  k.m_eff = 0.01;
+  k.dt = dt;
+  return k;
+}
+
+TEST(TangentialLaws, FirstStepOfAnImpact) {
+  // xi = 0 before the step, v_t = 1 m/s, f_n = 1 N, dt = 1e-5 s: the spring
+  // alone (kt v_t dt = 0.1 N) is under the cap (0.3 N), spring + dashpot
+  // (0.1 + c_t v_t = 0.1 + 8 N) is not.
+  const PairParams p = params();
+  const ContactKinematics k = sliding_along_x(1.0, 1e-5);
+  const double ct = 2 * 0.4 * std::sqrt(0.01 * 1e4);
+  for (const std::string name : {"history", "spring_cap"}) {
+    ContactHistory h;
+    ContactForces f;
+    f.fn = 1.0;
+    model(name)->apply(p, k, h, f);
+    if (name == "history") {
+      EXPECT_NEAR(f.ft.x(), -0.3, 1e-12);  // capped, sliding
+      EXPECT_TRUE(f.sliding);
+      EXPECT_NEAR(h.xi.x(), 0.3 / 1e4, 1e-15);  // spring truncated to the cap
+      EXPECT_NEAR(f.power, 0.3 * 1.0, 1e-12);
+    } else {
+      EXPECT_NEAR(f.ft.x(), -(1e4 * 1e-5 + ct), 1e-9);  // uncapped: -8.1 N
+      EXPECT_FALSE(f.sliding);
+      EXPECT_NEAR(h.xi.x(), 1e-5, 1e-18);
+      EXPECT_NEAR(f.power, ct, 1e-9);
+    }
+  }
+}
+
+TEST(TangentialLaws, SteadySlidingGivesMuFnInBoth) {
+  // A contact sliding at 0.2 m/s for many steps: both hold |f_t| = mu f_n
+  // against the slip, with the spring at the cap.
+  const PairParams p = params();
+  const ContactKinematics k = sliding_along_x(0.2, 1e-4);
+  for (const std::string name : {"history", "spring_cap"}) {
+    ContactHistory h;
+    ContactForces f;
+    auto m = model(name);
+    for (int i = 0; i < 200; ++i) {
+      f = ContactForces{};
+      f.fn = 5.0;
+      m->apply(p, k, h, f);
+    }
+    EXPECT_NEAR(f.ft.x(), -1.5, 1e-12) << name;
+    EXPECT_NEAR(f.ft.y(), 0.0, 1e-15) << name;
+    EXPECT_TRUE(f.sliding) << name;
+    EXPECT_NEAR(f.e_t, 0.5 * 1e4 * std::pow(1.5 / 1e4, 2), 1e-15) << name;
+  }
+}
+
+TEST(TangentialLaws, StickingSpringIsTheSameInBoth) {
+  // No slip velocity and a spring under the cap: f_t = -kt xi in both.
+  const PairParams p = params();
+  const ContactKinematics k = sliding_along_x(0.0, 1e-4);
+  for (const std::string name : {"history", "spring_cap"}) {
+    ContactHistory h;
+    h.xi = Vec3(0, 2e-5, 0);
+    ContactForces f;
+    f.fn = 5.0;
+    model(name)->apply(p, k, h, f);
+    EXPECT_NEAR(f.ft.y(), -0.2, 1e-12) << name;
+    EXPECT_FALSE(f.sliding) << name;
+    EXPECT_NEAR(f.power, 0.0, 1e-15) << name;
+  }
+}
+
+TEST(TangentialLaws, SpringCapProjectsTheSpringOnTheNewPlane) {
+  // The contact normal has turned by 30 deg: "history" keeps the spring's
+  // length (turns it), "spring_cap" projects it (shortens it by cos 30 deg).
+  const PairParams p = params();
+  ContactKinematics k = sliding_along_x(0.0, 1e-4);
+  const double a = M_PI / 6;
+  k.n = Vec3(std::sin(a), 0, std::cos(a));
+  for (const std::string name : {"history", "spring_cap"}) {
+    ContactHistory h;
+    h.xi = Vec3(1e-5, 0, 0);
+    ContactForces f;
+    f.fn = 5.0;
+    model(name)->apply(p, k, h, f);
+    EXPECT_NEAR(h.xi.dot(k.n), 0.0, 1e-18) << name;
+    EXPECT_NEAR(h.xi.norm(), name == "history" ? 1e-5 : 1e-5 * std::cos(a), 1e-17) << name;
+  }
+}
+
+}  // namespace
+}  // namespace millsim::test
