@@ -43,6 +43,8 @@ INSTANTIATE_TEST_SUITE_P(
                                                "interactions.1.rolling_friction=0.05"},
                       std::vector<std::string>{"contact.rolling=\"epsd\"", "interactions.0.rolling_friction=0.05",
                                                "interactions.1.rolling_friction=0.05"},
+                      std::vector<std::string>{"contact.rolling=\"cdt\"", "interactions.0.rolling_friction=0.05",
+                                               "interactions.1.rolling_friction=0.05"},
                       std::vector<std::string>{"contact.tangential=\"spring_cap\""}));
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include <cmath>
 
+#include "contact/registry.hpp"
 #include "dynamics/energy.hpp"
 #include "fixtures.hpp"
 
@@ -125,7 +126,52 @@ TEST_P(RollingResistance, DeceleratesARollingSphereAtFiveSeventhsMuRG) {
   EXPECT_GT(f.s.energy.diss_r, 0.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, RollingResistance, ::testing::Values("constant", "epsd"));
+INSTANTIATE_TEST_SUITE_P(Models, RollingResistance, ::testing::Values("constant", "epsd", "cdt"));
+
+}  // namespace
+}  // namespace millsim::test
+
+namespace millsim::test {
+namespace {
+
+// The rolling laws on one contact against their definitions: "constant" brakes
+// the rotation relative to the other surface with mu_r R_eff |f_n|; "cdt"
+// (LIGGGHTS) uses mu_r kn delta R_eff, omega_a alone against a wall, and
+// R_a - delta/2 as the wall's lever.
+TEST(RollingLaws, CdtAgainstAWallBrakesTheAbsoluteSpin) {
+  PairParams p;
+  p.kn = 1e4;
+  p.mu_r = 0.02;
+  ContactKinematics k;
+  k.n = Vec3(0, 1, 0);
+  k.delta = 1e-4;
+  k.r_eff = 0.025;
+  k.wall = true;
+  k.w_b = Vec3(0, 0, 2.0);   // the mill turning
+  k.w_rel = Vec3(0, 0, 0);   // the ball carried round with it
+  const ParamFn param = [](const std::string&, double fallback) { return fallback; };
+  const auto constant = millsim::make_model<RollingModel>("constant", param);
+  const auto cdt = millsim::make_model<RollingModel>("cdt", param);
+  ASSERT_TRUE(constant && cdt);
+  ContactHistory h;
+  ContactForces fc, fd;
+  fc.fn = fd.fn = p.kn * k.delta + 0.3;  // a dashpot part on top of the spring
+  constant->apply(p, k, h, fc);
+  cdt->apply(p, k, h, fd);
+  EXPECT_EQ(fc.m_roll.norm(), 0.0);  // no relative rolling, no torque
+  EXPECT_NEAR(fd.m_roll.z(), -0.02 * 1e4 * 1e-4 * (0.025 - 0.5e-4), 1e-15);
+  // A pair rolling and twisting: cdt's torque is smaller by |w_t| / |w|.
+  k.wall = false;
+  k.w_b = Vec3::Zero();
+  k.w_rel = Vec3(3, 4, 0);  // 3 rad/s rolling, 4 rad/s twisting about n
+  fc = fd = ContactForces{};
+  fc.fn = fd.fn = p.kn * k.delta;
+  constant->apply(p, k, h, fc);
+  cdt->apply(p, k, h, fd);
+  EXPECT_NEAR(fc.m_roll.x(), -0.02 * 0.025 * 1.0, 1e-15);
+  EXPECT_NEAR(fd.m_roll.x(), -0.02 * 0.025 * 1.0 * 3.0 / 5.0, 1e-15);
+  EXPECT_NEAR(fd.m_roll.y(), 0.0, 1e-15);
+}
 
 }  // namespace
 }  // namespace millsim::test

@@ -15,6 +15,8 @@ struct ContactKinematics {
   double vn = 0;              // m/s, v_rel . n (negative while approaching)
   Vec3 vt = Vec3::Zero();     // m/s, tangential part of v_rel
   Vec3 w_rel = Vec3::Zero();  // rad/s, omega_a - omega_b
+  Vec3 w_b = Vec3::Zero();    // rad/s, omega_b (the mill's for a wall contact)
+  bool wall = false;          // b is a mill part
   double m_eff = 0;           // kg, m_a m_b / (m_a + m_b); m_a against the mill
   double r_eff = 0;           // m, R_a R_b / (R_a + R_b); R_a against the mill
   double i_eff = 0;           // kg m^2, rolling inertia [1/(I_a+m_a R_a^2) + 1/(I_b+m_b R_b^2)]^-1

@@ -77,6 +77,8 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     k.vn = k.v_rel.dot(k.n);
     k.vt = k.v_rel - k.vn * k.n;
     k.w_rel = s.w[c.a] - wb;
+    k.w_b = wb;
+    k.wall = c.b < 0;
 
     ContactHistory h = take_history(s.history[c.a], c);
     c.f = ContactForces{};
