@@ -77,6 +77,9 @@ int run(const RunArgs& a) {
   std::printf("  wall time       %.2f s, %.3g particle-steps/s, sim/wall %.3g\n", r.wall,
               r.wall > 0 ? static_cast<double>(r.steps) * m.body_count() / r.wall : 0.0,
               r.wall > 0 ? (m.settle_time + m.duration) / r.wall : 0.0);
+  if (r.driven_wall > 0)
+    std::printf("  driven phase    %.2f s wall for %lld steps, %.3g particle-steps/s\n", r.driven_wall,
+                static_cast<long long>(r.driven_steps), static_cast<double>(r.driven_steps) * m.body_count() / r.driven_wall);
   const double err = balance_error(m, s);
   std::printf("  energy balance  work_in - (dE + dissipated) = %.4g J (%.3g %% of work_in)\n", err,
               e.work_in != 0 ? 100 * err / e.work_in : 0.0);

@@ -28,7 +28,9 @@ RunResult run_simulation(const MillModel& m, MillState& s, Workspace& ws, RunObs
   double torque_sum = 0;
   std::int64_t torque_n = 0;
 
+  auto drive_t0 = t0;
   auto at_drive_start = [&] {
+    drive_t0 = Clock::now();
     // The books open when the drive starts; springs keep what settling left in them.
     EnergyLedger& e = s.energy;
     e.work_in = e.diss_n = e.diss_t = e.diss_r = 0;
@@ -67,6 +69,7 @@ RunResult run_simulation(const MillModel& m, MillState& s, Workspace& ws, RunObs
       continue;
     }
     if (k < 0) continue;
+    ++r.driven_steps;
     torque_sum += s.mill_torque;
     ++torque_n;
     if (obs) obs->on_step(m, s, ws, k);
@@ -77,7 +80,9 @@ RunResult run_simulation(const MillModel& m, MillState& s, Workspace& ws, RunObs
     }
     if (obs && k % istride == 0 && m.charge_count < m.body_count()) obs->on_instrumented(m, s);
   }
-  r.wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const auto t1 = Clock::now();
+  r.wall = std::chrono::duration<double>(t1 - t0).count();
+  if (r.driven_steps > 0) r.driven_wall = std::chrono::duration<double>(t1 - drive_t0).count();
   return r;
 }
 

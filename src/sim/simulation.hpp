@@ -30,6 +30,10 @@ struct Progress {
 struct RunResult {
   std::int64_t steps = 0;
   double wall = 0;          // s
+  // The driven phase alone (from the drive start to the end, outputs included):
+  // what speed comparisons with other codes time.
+  std::int64_t driven_steps = 0;
+  double driven_wall = 0;   // s
   bool interrupted = false;
   Workspace* workspace = nullptr;
 };
