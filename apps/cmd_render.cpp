@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "progress.hpp"
+#include "render/atomic_file.hpp"
 #include "render/camera_rig.hpp"
 #include "render/video_writer.hpp"
 #include "tracker/png_io.hpp"
@@ -114,11 +115,7 @@ void add_render_command(CLI::App& app) {
     if (video) video->close();
     const std::string dir = part_dir.empty() ? std::string() : part_dir;
     auto write_sidecars = [&](const std::string& base_frames) {
-      const std::string tp = sidecar(a->out, base_frames, "ground_truth.csv", ".truth.csv");
-      std::FILE* f = std::fopen((tp + ".part").c_str(), "w");
-      if (!f || std::fwrite(truth.data(), 1, truth.size(), f) != truth.size() || std::fclose(f) != 0)
-        throw InputError(tp + ": cannot write");
-      fs::rename(tp + ".part", tp);
+      write_text_atomic(sidecar(a->out, base_frames, "ground_truth.csv", ".truth.csv"), truth);
       write_camera_csv(rig.camera(), sidecar(a->out, base_frames, "camera.csv", ".camera.csv"));
       write_tracker_toml(rig.calibration(z0), z0, marker_hue_window(MarkerColour::blue),
                          sidecar(a->out, base_frames, "tracker.toml", ".tracker.toml"));

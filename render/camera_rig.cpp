@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "atomic_file.hpp"
 #include "exposure.hpp"
 
 namespace millsim::render {
@@ -19,19 +20,6 @@ PinholeCamera rig_camera(const RunData& run, const RigOptions& o) {
       for (const Vec3& v : p.mesh->vertices) frame_r = std::max(frame_r, std::hypot(v.x(), v.y()));
   const double hfov = o.hfov_deg > 0 ? o.hfov_deg * M_PI / 180 : framing_hfov(o.width, o.height, frame_r, o.distance);
   return camera_from_hfov(o.width, o.height, hfov, o.distance, run.mill_length);
-}
-
-// Writes text through a temporary name, so a reader never sees half a file.
-void write_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".part";
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw InputError(path + ": cannot write");
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
 }
 
 }  // namespace
@@ -81,16 +69,14 @@ std::array<std::array<double, 3>, 2> CameraRig::calibration(double z0) const {
   return {{{D / cam_.fx, 0, -cam_.cx * D / cam_.fx}, {0, -D / cam_.fy, cam_.cy * D / cam_.fy}}};
 }
 
-double CameraRig::marker_plane() const {
+double CameraRig::marker_plane(std::size_t marker) const {
   double sum = 0;
-  int n = 0;
   for (double t : times_) {
     const FrameScene s = build_frame_scene_at(run_, t, cam_);
-    if (s.markers.empty()) return run_.mill_length;
-    sum += marker_centre_world(s, s.markers.front()).z();
-    ++n;
+    if (marker >= s.markers.size()) return run_.mill_length;
+    sum += marker_centre_world(s, s.markers[marker]).z();
   }
-  return sum / n;
+  return sum / times_.size();
 }
 
 void write_camera_csv(const PinholeCamera& cam, const std::string& path) {
@@ -99,7 +85,7 @@ void write_camera_csv(const PinholeCamera& cam, const std::string& path) {
                 "width,height,fx_px,fy_px,cx_px,cy_px,camera_z_m,hfov_deg\n%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
                 cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, cam.position.z(),
                 2 * std::atan(0.5 * cam.width / cam.fx) * 180 / M_PI);
-  write_atomic(path, buf);
+  write_text_atomic(path, buf);
 }
 
 void write_tracker_toml(const std::array<std::array<double, 3>, 2>& cal, double z0, const std::array<double, 2>& hue,
@@ -112,7 +98,7 @@ void write_tracker_toml(const std::array<std::array<double, 3>, 2>& cal, double 
                 "hue_range = [%g, %g]\n"
                 "calibration = [[%.9g, %.9g, %.9g], [%.9g, %.9g, %.9g]]\n",
                 z0, hue[0], hue[1], cal[0][0], cal[0][1], cal[0][2], cal[1][0], cal[1][1], cal[1][2]);
-  write_atomic(path, buf);
+  write_text_atomic(path, buf);
 }
 
 }  // namespace millsim::render

@@ -48,9 +48,10 @@ class CameraRig {
   // x = a u + b v + c, y = d u + e v + f for points in the plane z = z0 (m):
   // the pinhole inverted there, mill axis at the origin, y up.
   std::array<std::array<double, 3>, 2> calibration(double z0) const;
-  // Mean z of the first instrumented body's marker centre over the frames (the
-  // plane the calibration is made for); the mill's front face when there is none.
-  double marker_plane() const;
+  // Mean z of a marker's centre over the frames (the plane the calibration is
+  // made for), markers counted as in FrameScene::markers; the mill's front face
+  // when there is no such marker.
+  double marker_plane(std::size_t marker = 0) const;
 
  private:
   const RunData& run_;

@@ -217,16 +217,13 @@ SceneBody body_at(const RunData& run, std::size_t i, const Vec3& position, const
 
 }  // namespace
 
-FrameScene build_frame_scene_at(const RunData& run, double t, const PinholeCamera& cam) {
-  if (run.samples() == 0) throw InputError(run.file + ": no output samples");
-  const std::size_t T = run.samples(), N = run.bodies();
-  t = std::clamp(t, run.time.front(), run.time.back());
-  const std::size_t hi = static_cast<std::size_t>(std::upper_bound(run.time.begin(), run.time.end(), t) - run.time.begin());
-  const std::size_t a = hi == 0 ? 0 : std::min(hi - 1, T - 1), b = std::min(a + 1, T - 1);
-  const double span = run.time[b] - run.time[a];
-  const double w = span > 0 ? (t - run.time[a]) / span : 0.0;
+namespace {
+
+// The scene a share w of the way from output sample a to sample b.
+FrameScene scene_between(const RunData& run, std::size_t a, std::size_t b, double w, const PinholeCamera& cam) {
+  const std::size_t N = run.bodies();
   FrameScene s = scene_frame(run, cam);
-  s.t = t;
+  s.t = (1 - w) * run.time[a] + w * run.time[b];
   s.sample = static_cast<int>(a);
   s.mill_angle = (1 - w) * run.mill_angle[a] + w * run.mill_angle[b];
   s.bodies.reserve(N);
@@ -235,8 +232,9 @@ FrameScene build_frame_scene_at(const RunData& run, double t, const PinholeCamer
     const double* pb = &run.position[(b * N + i) * 3];
     const double* qa = &run.orientation[(a * N + i) * 4];
     const double* qb = &run.orientation[(b * N + i) * 4];
+    const Quat q0 = Quat(qa[0], qa[1], qa[2], qa[3]).normalized();
     const Vec3 p = (1 - w) * Vec3(pa[0], pa[1], pa[2]) + w * Vec3(pb[0], pb[1], pb[2]);
-    const Quat q = Quat(qa[0], qa[1], qa[2], qa[3]).normalized().slerp(w, Quat(qb[0], qb[1], qb[2], qb[3]).normalized());
+    const Quat q = w == 0 ? q0 : q0.slerp(w, Quat(qb[0], qb[1], qb[2], qb[3]).normalized());
     s.bodies.push_back(body_at(run, i, p, q));
     if (s.bodies.back().instrumented)
       s.markers.push_back(make_marker(s.bodies.back(), static_cast<int>(i), static_cast<int>(s.markers.size())));
@@ -244,24 +242,25 @@ FrameScene build_frame_scene_at(const RunData& run, double t, const PinholeCamer
   return s;
 }
 
+}  // namespace
+
+FrameScene build_frame_scene_at(const RunData& run, double t, const PinholeCamera& cam) {
+  if (run.samples() == 0) throw InputError(run.file + ": no output samples");
+  const std::size_t T = run.samples();
+  t = std::clamp(t, run.time.front(), run.time.back());
+  const std::size_t hi = static_cast<std::size_t>(std::upper_bound(run.time.begin(), run.time.end(), t) - run.time.begin());
+  const std::size_t a = hi == 0 ? 0 : std::min(hi - 1, T - 1), b = std::min(a + 1, T - 1);
+  const double span = run.time[b] - run.time[a];
+  FrameScene s = scene_between(run, a, b, span > 0 ? (t - run.time[a]) / span : 0.0, cam);
+  s.t = t;
+  return s;
+}
+
 FrameScene build_frame_scene(const RunData& run, std::size_t sample, const PinholeCamera& cam) {
   if (sample >= run.samples())
     throw InputError(run.file + ": sample " + std::to_string(sample) + " beyond the last (" +
                      std::to_string(run.samples() - 1) + ")");
-  FrameScene s = scene_frame(run, cam);
-  s.t = run.time[sample];
-  s.sample = static_cast<int>(sample);
-  s.mill_angle = run.mill_angle[sample];
-  const std::size_t N = run.bodies();
-  s.bodies.reserve(N);
-  for (std::size_t i = 0; i < N; ++i) {
-    const double* p = &run.position[(sample * N + i) * 3];
-    const double* q = &run.orientation[(sample * N + i) * 4];
-    s.bodies.push_back(body_at(run, i, Vec3(p[0], p[1], p[2]), Quat(q[0], q[1], q[2], q[3]).normalized()));
-    if (s.bodies.back().instrumented)
-      s.markers.push_back(make_marker(s.bodies.back(), static_cast<int>(i), static_cast<int>(s.markers.size())));
-  }
-  return s;
+  return scene_between(run, sample, sample, 0.0, cam);
 }
 
 }  // namespace millsim::render

@@ -114,7 +114,6 @@ struct OsMesaRenderer::Impl {
   bool shadows = false;
   int shadow_size = 0;
   GLuint shadow_tex = 0;
-  GLuint msaa_fbo = 0, msaa_rb[2] = {};  // multisampled colour and depth, resolved into OSMesa's buffer
   GlProgram mesh_prog, sphere_prog;
   std::vector<float> sphere_attr, corner_attr;  // impostor quads, 4 vertices a sphere
   std::vector<std::pair<double, int>> order;    // impostors front to back
@@ -201,24 +200,6 @@ OsMesaRenderer::OsMesaRenderer(int width, int height, RenderOptions opt) : impl_
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_R_TO_TEXTURE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-  }
-  if (opt.msaa > 1) {
-    const int W = width * I.k, H = height * I.k;
-    glGenFramebuffers(1, &I.msaa_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, I.msaa_fbo);
-    glGenRenderbuffers(2, I.msaa_rb);
-    glBindRenderbuffer(GL_RENDERBUFFER, I.msaa_rb[0]);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, opt.msaa, GL_RGBA8, W, H);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, I.msaa_rb[0]);
-    glBindRenderbuffer(GL_RENDERBUFFER, I.msaa_rb[1]);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, opt.msaa, GL_DEPTH_COMPONENT24, W, H);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, I.msaa_rb[1]);
-    const GLenum st = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    if (st != GL_FRAMEBUFFER_COMPLETE) {
-      OSMesaDestroyContext(I.ctx);
-      throw std::runtime_error("renderer: " + std::to_string(opt.msaa) + "x multisampled framebuffer incomplete");
-    }
   }
 }
 
@@ -389,7 +370,6 @@ tracker::Image OsMesaRenderer::render(const FrameScene& s) {
     glCopyTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 0, 0, S, S);
   }
 
-  glBindFramebuffer(GL_FRAMEBUFFER, I.msaa_fbo);  // 0, OSMesa's buffer, without multisampling
   glViewport(0, 0, W, H);
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
@@ -411,13 +391,6 @@ tracker::Image OsMesaRenderer::render(const FrameScene& s) {
   common(I.mesh_prog, false, false, shadows, light_tex);
   draw_meshes(true, true, fx);
   glUseProgram(0);
-  if (I.msaa_fbo) {
-    // Resolve colour (average of the samples) and depth (one sample, for the occlusion probe).
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, I.msaa_fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  }
   glFinish();
 
   // Box filter k x k; OSMesa's buffer has row 0 at the bottom.

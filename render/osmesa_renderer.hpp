@@ -14,9 +14,6 @@ namespace millsim::render {
 
 struct RenderOptions {
   int supersample = 1;  // k: draws at k x the size, then averages k x k blocks
-  // Multisample anti-aliasing: samples a pixel (1 = off); shades once a pixel,
-  // so it costs far less than supersampling on llvmpipe.
-  int msaa = 1;
   // Shadow map from the directional light: a depth pass from the light; the
   // camera pass tests it per fragment.
   bool shadows = true;

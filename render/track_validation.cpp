@@ -100,11 +100,7 @@ ValidationResult validate_tracking(const RunData& run, double body_mass, const V
   res.body = marker.name;
 
   // The calibration the lab would make: the pinhole inverted in the marker's mean plane.
-  double z0 = 0;
-  for (double t : rig.times()) {
-    const FrameScene s = build_frame_scene_at(run, t, rig.camera());
-    z0 += marker_centre_world(s, s.markers[mi]).z() / n;
-  }
+  const double z0 = rig.marker_plane(static_cast<std::size_t>(mi));
   res.calibration_plane_z = z0;
   tracker::TrackerConfig cfg;
   const auto hue = marker_hue_window(marker.colour);

@@ -17,6 +17,7 @@
 #include "render/camera_rig.hpp"
 #include "render/degradation.hpp"
 #include "render/track_validation.hpp"
+#include "test_io.hpp"
 
 using namespace millsim;
 using namespace millsim::render;
@@ -34,12 +35,6 @@ int sh(const std::string& cmd) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream b;
-  b << in.rdbuf();
-  return b.str();
-}
 
 class TrackValidate : public ::testing::Test {
  protected:
@@ -179,14 +174,14 @@ TEST_F(TrackValidate, CliWritesTheJsonAndRefusesBadDegradations) {
   ASSERT_EQ(sh(std::string(MILLSIM_BINARY) + " track-validate " + run_file + " --to 1 --json " + json.string() +
                " --annotate " + ann.string() + " > /dev/null 2>&1"),
             0);
-  const nlohmann::json j = nlohmann::json::parse(slurp(json));
+  const nlohmann::json j = nlohmann::json::parse(millsim::test::read_text(json));
   for (const char* key : {"detection_rate", "rmse_px", "rmse_mm", "p95_px", "frames"}) EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["frames"].get<int>(), 31);
   EXPECT_FALSE(fs::is_empty(ann));
   const fs::path err = work_dir() / "err.txt";
   EXPECT_NE(sh(std::string(MILLSIM_BINARY) + " track-validate " + run_file + " --degrade fog > /dev/null 2> " + err.string()),
             0);
-  const std::string e = slurp(err);
+  const std::string e = millsim::test::read_text(err);
   EXPECT_NE(e.find("--degrade fog"), std::string::npos) << e;
   EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 1) << e;
 }
@@ -263,7 +258,7 @@ TEST(CameraTable, TheScenesCameraSetsTheFootageAndBadValuesAreRefused) {
   EXPECT_NE(sh(std::string(MILLSIM_BINARY) + " run " + scene + " --duration 0.1 --quiet -o " + (d / "bad.h5").string() +
                " --set camera.width=321 > /dev/null 2> " + err.string()),
             0);
-  EXPECT_NE(slurp(err).find("camera.width"), std::string::npos) << slurp(err);
+  EXPECT_NE(millsim::test::read_text(err).find("camera.width"), std::string::npos) << millsim::test::read_text(err);
   EXPECT_FALSE(fs::exists(d / "bad.h5"));
   fs::remove_all(d);
 }

@@ -3,7 +3,7 @@
 // centre is known to far better than the 0.05 px the centroid must reach.
 #include <gtest/gtest.h>
 
-#include "temp_dir.hpp"
+#include "test_io.hpp"
 #include <png.h>
 #include <unistd.h>
 
@@ -30,6 +30,8 @@ namespace {
 
 constexpr std::uint8_t kBlue[3] = {30, 80, 220};  // the lab's blue patch, roughly
 
+using millsim::test::error_of;
+using millsim::test::read_text;
 using millsim::test::TempDir;
 
 // Uniform grey +- noise per channel, from a fixed seed.
@@ -76,19 +78,6 @@ void shadow(Image& img, int x0, int y0, int x1, int y1) {
 
 void write_text(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
 
 }  // namespace
 

@@ -4,7 +4,7 @@
 // partial file; bad files are one-line errors naming the file.
 #include <gtest/gtest.h>
 
-#include "temp_dir.hpp"
+#include "test_io.hpp"
 #include <unistd.h>
 
 #include <cmath>
@@ -32,6 +32,8 @@ constexpr double kRadius = 8;
 constexpr std::uint8_t kBlue[3] = {30, 80, 220};  // the lab's blue patch, roughly
 constexpr std::uint8_t kGrey = 128;
 
+using millsim::test::error_of;
+using millsim::test::read_text;
 using millsim::test::TempDir;
 
 // Disc centre in frame k: 2 px a frame to the right, off the pixel grid.
@@ -80,21 +82,6 @@ Clip read_clip(const std::string& path) {
   return c;
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream b;
-  b << in.rdbuf();
-  return b.str();
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
 
 struct CliResult {
   int rc;

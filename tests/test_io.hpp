@@ -1,10 +1,16 @@
 #pragma once
-// A fresh folder under the system temp dir for one test, removed afterwards.
+// What tests that read and write files share: a fresh folder for one test,
+// a file's text, and the message of the InputError a call throws.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
 #include <string>
+
+#include "core/error.hpp"
 
 namespace millsim::test {
 
@@ -25,5 +31,19 @@ struct TempDir {
   TempDir& operator=(const TempDir&) = delete;
   std::string operator/(const std::string& name) const { return (path / name).string(); }
 };
+
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+inline std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
 
 }  // namespace millsim::test
