@@ -65,8 +65,8 @@ TEST(Coverage, Ar1CorrelationAwareIntervalsCoverWhereIidOnesDoNot) {
 
 TEST(Coverage, CompareReproducesTheThesisVerdictsOnItsOwnTables) {
   namespace fs = std::filesystem;
-  const std::string data = std::string(MILLSIM_SOURCE_DIR) + "/../shared/reference/thesis-data.json";
-  if (!fs::exists(data)) GTEST_SKIP() << "no shared/reference beside the checkout";
+  const std::string data = std::string(MILLSIM_SOURCE_DIR) + "/data/thesis/thesis-data.json";
+  ASSERT_TRUE(fs::exists(data)) << data << ": the thesis tables ship with the checkout (docs/thesis-data.md)";
   const fs::path out = fs::temp_directory_path() / ("millsim_verdict_" + std::to_string(::getpid()) + ".json");
   auto verdict = [&](const std::string& sim) {
     const std::string cmd = std::string(MILLSIM_BINARY) + " compare " + data + "#in_situ_2d " + data + "#" + sim +

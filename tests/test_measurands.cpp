@@ -130,16 +130,16 @@ TEST(Measurands, MeasureAndCompareOnARun) {
   for (const char* png : {"cdf_E_k.png", "cdf_E_r.png", "cdf_E_p.png", "map_occupancy.png", "map_E_k.png"})
     EXPECT_GT(fs::file_size(dir / "p" / png), 10000u) << png;
   // Against a published table and against itself.
-  const std::string thesis = src + "/../shared/reference/thesis-data.json#in_situ_2d";
-  if (fs::exists(src + "/../shared/reference/thesis-data.json")) {
-    ASSERT_EQ(std::system((bin + " compare " + run + " " + thesis + " --json " + (dir / "c.json").string() + " > /dev/null").c_str()), 0);
-    nlohmann::json c;
-    std::ifstream(dir / "c.json") >> c;
-    for (const char* k : {"E_p.mean", "E_p.sd", "E_k.mean", "E_k.sd", "E_r.mean", "E_r.sd", "p_W_per_kg.mean", "p_W_per_kg.sd"}) {
-      ASSERT_TRUE(c.contains(k)) << k;
-      EXPECT_TRUE(c[k]["overlap"].is_boolean());
-    }
+  const std::string thesis = src + "/data/thesis/thesis-data.json#in_situ_2d";  // Table 4-7, in the checkout
+  ASSERT_EQ(std::system((bin + " compare " + run + " " + thesis + " --json " + (dir / "c.json").string() + " > /dev/null").c_str()), 0);
+  nlohmann::json c;
+  std::ifstream(dir / "c.json") >> c;
+  for (const char* k : {"E_p.mean", "E_p.sd", "E_k.mean", "E_k.sd", "E_r.mean", "E_r.sd", "p_W_per_kg.mean", "p_W_per_kg.sd"}) {
+    ASSERT_TRUE(c.contains(k)) << k;
+    EXPECT_TRUE(c[k]["overlap"].is_boolean());
   }
+  EXPECT_DOUBLE_EQ(c["E_p.mean"]["b"]["value"].get<double>(), 2.3715);  // Table 4-7, as read by compare
+  EXPECT_DOUBLE_EQ(c["E_r.sd"]["b"]["ci95"][1].get<double>(), 0.0161);
   ASSERT_EQ(std::system((bin + " compare " + run + " " + (dir / "m.json").string() + " --json " + (dir / "s.json").string() + " > /dev/null").c_str()), 0);
   nlohmann::json s;
   std::ifstream(dir / "s.json") >> s;

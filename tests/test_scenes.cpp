@@ -1,4 +1,4 @@
-// The shipped scenes hold the thesis's numbers (shared/reference/thesis-data.json),
+// The shipped scenes hold the thesis's numbers (data/thesis/thesis-data.json; ThesisData.* checks them against it),
 // and mesh files in other units and axes load into the mill frame.
 #include <gtest/gtest.h>
 
