@@ -117,35 +117,47 @@ TEST(Instruments, AccelerometersReadSpecificForceAtTheirOffsets) {
   EXPECT_NEAR((f + g).norm() / 2, 9.81, 0.01 * 9.81) << "the two sensors' centripetal parts cancel";
 }
 
-TEST(Instruments, ThermalModelTakesItsShareOfTheDissipatedHeat) {
-  // A ball dropped onto a floor: the heat it takes in equals share x what the
-  // contact dissipated (the normal books), and its temperature rises by Q / C.
+class ThermalShare : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ThermalShare, HeatInIsTheShareOfEveryBookAtItsContacts) {
+  // A ball dropped onto a floor while moving sideways (it bounces, slides, rolls):
+  // the heat it takes in equals share x every book of its contacts (here all of
+  // them), the torque model's line included, and its temperature rises by Q / C.
   ModelSpec spec;
   spec.bodies = {sphere(0.05, 1.17)};
-  spec.parts = {floor_mesh(1.0)};
+  spec.parts = {floor_mesh(3.0)};
   spec.pair = pair(1e4, 0.4, 0.3);
+  spec.law.torque = GetParam();
+  spec.alpha = 0.5;
   InstrumentSpec inst;
   inst.body = 0;
   ThermalSpec th;
   th.loss = 0;
   th.share = 0.5;
+  th.rate = 1e5;  // every step, so the last sample is the last step
   inst.thermal = th;
   const MillModel m = instrumented(spec, inst);
   MillState s = state_at(m, {Vec3(0, 0.3, 0)});
   s.time = 0;
   s.v[0] = Vec3(0.5, 0, 0);
+  s.w[0] = Vec3(0, 0, 20.0);  // spinning against the slide, so the torque model matters
   Workspace ws(m);
   InstrumentBank bank(m);
   Recorder r;
-  for (int k = 0; k < 30000; ++k) {
+  for (int k = 0; k < 3000; ++k) {
     step(m, s, ws);
     bank.step(m, s, ws, k + 1, r);
   }
-  const double dissipated = s.energy.dissipated();
-  ASSERT_GT(dissipated, 1.0);
-  EXPECT_NEAR(r.heat.back(), 0.5 * dissipated, 0.05 * 0.5 * dissipated);
+  const EnergyLedger& e = s.energy;
+  const double books = e.dissipated() + e.diss_torque;
+  ASSERT_GT(books, 1.0);
+  ASSERT_GT(e.diss_t, 0.1);
+  if (GetParam() == "scaled") ASSERT_GT(std::abs(e.diss_torque), 0.01) << "the torque line must be in play";
+  EXPECT_NEAR(r.heat.back(), 0.5 * books, 1e-9 * books);
   EXPECT_NEAR(r.temp.back() - th.ambient, r.heat.back() / th.heat_capacity, 1e-9);
 }
+
+INSTANTIATE_TEST_SUITE_P(TorqueModels, ThermalShare, ::testing::Values("standard", "scaled"));
 
 }  // namespace
 }  // namespace millsim::test

@@ -54,12 +54,18 @@ TEST(TangentialLaws, FirstStepOfAnImpact) {
       EXPECT_NEAR(f.ft.x(), -0.3, 1e-12);  // capped, sliding
       EXPECT_TRUE(f.sliding);
       EXPECT_NEAR(h.xi.x(), 0.3 / 1e4, 1e-15);  // spring truncated to the cap
-      EXPECT_NEAR(f.power, 0.3 * 1.0, 1e-12);
+      // The law stretches the spring to the cap (3e-5 m) past the 1e-5 m the
+      // motion gave it: the spring takes more than the force does, and the slip
+      // book is negative by the difference (docs/equations.md).
+      EXPECT_NEAR(f.p_t + f.d_t, 0.3 * 1.0, 1e-12);  // -f_t . v_t
+      EXPECT_NEAR(f.p_t, 1e4 * 3e-5 * 3e-5 / 1e-5, 1e-12);
+      EXPECT_NEAR(f.d_t, 1e4 * 3e-5 * (1e-5 - 3e-5) / 1e-5, 1e-12);
     } else {
       EXPECT_NEAR(f.ft.x(), -(1e4 * 1e-5 + ct), 1e-9);  // uncapped: -8.1 N
       EXPECT_FALSE(f.sliding);
       EXPECT_NEAR(h.xi.x(), 1e-5, 1e-18);
-      EXPECT_NEAR(f.power, ct, 1e-9);
+      EXPECT_NEAR(f.d_t, ct, 1e-9);             // the dashpot: c_t v_t^2
+      EXPECT_NEAR(f.p_t, 1e4 * 1e-5 * 1.0, 1e-12);  // the spring: kt xi . v_t
     }
   }
 }
@@ -97,7 +103,7 @@ TEST(TangentialLaws, StickingSpringIsTheSameInBoth) {
     model(name)->apply(p, k, h, f);
     EXPECT_NEAR(f.ft.y(), -0.2, 1e-12) << name;
     EXPECT_FALSE(f.sliding) << name;
-    EXPECT_NEAR(f.power, 0.0, 1e-15) << name;
+    EXPECT_NEAR(f.p_t + f.d_t, 0.0, 1e-15) << name;
   }
 }
 

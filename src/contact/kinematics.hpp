@@ -41,6 +41,12 @@ struct ContactHistory {
 
 // What the sub-models produce. Forces and moments act on a; b receives -f at its
 // contact point and the moments mb_t, -m_roll (the torque model may break the pairing).
+//
+// The energy fields are each sub-model's own account of the work its force takes
+// from the relative motion, -(f_n v_n + f_t . v_t + m_roll . w_rel), split in two
+// closed forms (docs/equations.md, Energy books): what goes into its spring (p_*)
+// and what its dashpot, slip or rolling mechanism dissipates (d_*). The books sum
+// d_*; the balance then checks the split against the bodies' actual motion.
 struct ContactForces {
   double fn = 0;             // N, normal force along n (positive pushes a away from b)
   Vec3 ft = Vec3::Zero();    // N, tangential force on a
@@ -48,8 +54,13 @@ struct ContactForces {
   Vec3 mb_t = Vec3::Zero();  // N m, moment on b from the tangential force
   Vec3 m_roll = Vec3::Zero();  // N m, rolling-resistance moment on a
   double e_n = 0, e_t = 0, e_r = 0;  // J, elastic energy held by the normal, tangential, rolling springs
-  double power = 0;  // W, dissipated now by the dashpots, slip and rolling (heats the bodies)
+  double p_n = 0, p_t = 0, p_r = 0;  // W, rate of work into each spring
+  double d_n = 0, d_t = 0, d_r = 0;  // W, dissipated by each mechanism this step
+  double lost_t = 0, lost_r = 0;     // J, spring energy a law discarded without work (projection)
   bool sliding = false;
+  // W that heats the two bodies (before the thermal share) by the sub-models' books;
+  // the force stage adds the torque model's line, which no sub-model sees.
+  double heat(double dt) const { return d_n + d_t + d_r + (lost_t + lost_r) / dt; }
 };
 
 }  // namespace millsim

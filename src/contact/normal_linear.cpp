@@ -19,7 +19,10 @@ class LinearNormal final : public NormalModel {
     f.fn = p.kn * k.delta - cn * k.vn;
     if (no_tension_ && f.fn < 0) f.fn = 0;
     f.e_n = 0.5 * p.kn * k.delta * k.delta;
-    f.power += cn * k.vn * k.vn;
+    f.p_n = -p.kn * k.delta * k.vn;
+    // What the force takes beyond the spring: c_n v_n^2, or the spring's own pull
+    // when no_tension clamps the force (then v_n > 0, so it is still a loss).
+    f.d_n = -(f.fn - p.kn * k.delta) * k.vn;
   }
 
  private:

@@ -26,8 +26,9 @@ class CdtRolling final : public RollingModel {
     const double mmax = p.mu_r * p.kn * std::max(k.delta, 0.0) * r_eff;
     f.m_roll = -mmax / wn * (w - w.dot(k.n) * k.n);
     // Against a wall the torque follows omega_a, not the relative rotation, so
-    // this power (moment against the relative rotation) can come out negative.
-    f.power += -f.m_roll.dot(k.w_rel);
+    // this book (moment against the relative rotation) can come out negative:
+    // the law then drives the ball with the liner's spin (docs/equations.md).
+    f.d_r = -f.m_roll.dot(k.w_rel);
   }
 };
 

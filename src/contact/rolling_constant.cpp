@@ -22,7 +22,7 @@ class ConstantRolling final : public RollingModel {
     if (w == 0) return;
     const double mmax = p.mu_r * k.r_eff * std::abs(f.fn);
     f.m_roll = -mmax / std::max(w, omega0_) * wt;
-    f.power += -f.m_roll.dot(wt);
+    f.d_r = -f.m_roll.dot(wt);
   }
 
  private:

@@ -17,18 +17,23 @@ class EpsdRolling final : public RollingModel {
     const double kr = p.k_r > 0 ? p.k_r : 2.25 * p.kn * p.mu_r * p.mu_r * k.r_eff * k.r_eff;
     if (kr <= 0) return;
     const Vec3 wt = k.w_rel - k.w_rel.dot(k.n) * k.n;
-    Vec3 mk = into_tangent_plane(h.mr, k.n) - kr * k.dt * wt;
+    const Vec3 mk_rot = into_tangent_plane(h.mr, k.n);
+    const Vec3 mk_trial = mk_rot - kr * k.dt * wt;
+    Vec3 mk = mk_trial;
     const double mmax = p.mu_r * k.r_eff * std::abs(f.fn);
     const double mag = mk.norm();
     if (mag > mmax) {
+      // Radial return: the spring shrinks along itself, the rest is rolling slip.
       mk = mag > 0 ? Vec3(mk * (mmax / mag)) : Vec3::Zero();
       f.m_roll = mk;
-      f.power += mmax * wt.norm();
+      f.d_r = mk.dot(mk_trial - mk) / (kr * k.dt);
     } else {
       const double cr = 2.0 * p.zeta_r * std::sqrt(k.i_eff * kr);
       f.m_roll = mk - cr * wt;
-      f.power += cr * wt.squaredNorm();
+      f.d_r = cr * wt.squaredNorm();
     }
+    f.p_r = mk.dot(mk - mk_rot) / (kr * k.dt);
+    f.lost_r = 0.5 * (h.mr.squaredNorm() - mk_rot.squaredNorm()) / kr;
     h.mr = mk;
     f.e_r = 0.5 * mk.squaredNorm() / kr;
   }

@@ -4,6 +4,9 @@
 //   |f_t| > mu |f_n|  ->  f_t = mu |f_n| f_t/|f_t|,  xi = -f_t/kt   (sliding)
 // Truncating xi on sliding keeps the stored spring at the cap, so the force
 // stays at mu|f_n| while the slip goes on and relaxes at once when it reverses.
+// Energy: the spring takes kt xi_new . (xi_new - xi_rot)/dt; sticking, the dashpot
+// dissipates c_t |v_t|^2; sliding, the slip (xi_trial - xi_new) dissipates
+// kt xi_new . (xi_trial - xi_new)/dt. The two add up to -f_t . v_t exactly.
 #include <cmath>
 
 #include "contact/dashpot.hpp"
@@ -17,7 +20,9 @@ class HistoryTangential final : public TangentialModel {
   explicit HistoryTangential(bool exact) : exact_(exact) {}
   void apply(const PairParams& p, const ContactKinematics& k, ContactHistory& h,
              ContactForces& f) const override {
-    Vec3 xi = into_tangent_plane(h.xi, k.n) + k.vt * k.dt;
+    const Vec3 xi_rot = into_tangent_plane(h.xi, k.n);
+    const Vec3 xi_trial = xi_rot + k.vt * k.dt;
+    Vec3 xi = xi_trial;
     const double ct = dashpot(p.zeta_t, k.m_eff, p.kt, k.dt, exact_);
     Vec3 ft = -p.kt * xi - ct * k.vt;
     const double cap = p.mu * std::abs(f.fn);
@@ -26,10 +31,14 @@ class HistoryTangential final : public TangentialModel {
     if (f.sliding) {
       ft = mag > 0 ? Vec3(ft * (cap / mag)) : Vec3::Zero();
       xi = p.kt > 0 ? Vec3(-ft / p.kt) : Vec3::Zero();
+      f.d_t = p.kt * xi.dot(xi_trial - xi) / k.dt;
+    } else {
+      f.d_t = ct * k.vt.squaredNorm();
     }
+    f.p_t = p.kt * xi.dot(xi - xi_rot) / k.dt;
+    f.lost_t = 0.5 * p.kt * (h.xi.squaredNorm() - xi_rot.squaredNorm());  // only when the plane turns through 90 deg
     h.xi = xi;
     f.ft = ft;
-    f.power += f.sliding ? cap * k.vt.norm() : ct * k.vt.squaredNorm();
     f.e_t = 0.5 * p.kt * xi.squaredNorm();
   }
 

@@ -21,8 +21,11 @@ class SpringCapTangential final : public TangentialModel {
   explicit SpringCapTangential(bool exact) : exact_(exact) {}
   void apply(const PairParams& p, const ContactKinematics& k, ContactHistory& h,
              ContactForces& f) const override {
-    Vec3 xi = h.xi + k.vt * k.dt;
-    xi -= xi.dot(k.n) * k.n;  // projected, so a turning contact shortens the spring, as LIGGGHTS does
+    // Projected, so a turning contact shortens the spring, as LIGGGHTS does; the
+    // energy the projection drops is booked as lost (v_t already lies in the plane).
+    const Vec3 xi_rot = h.xi - h.xi.dot(k.n) * k.n;
+    const Vec3 xi_trial = xi_rot + k.vt * k.dt;
+    Vec3 xi = xi_trial;
     const double cap = p.mu * std::abs(f.fn);
     Vec3 ft = -p.kt * xi;
     const double spring = ft.norm();
@@ -30,12 +33,14 @@ class SpringCapTangential final : public TangentialModel {
     if (f.sliding) {
       ft *= cap / spring;
       xi = -ft / p.kt;
-      f.power += cap * k.vt.norm();
+      f.d_t = p.kt * xi.dot(xi_trial - xi) / k.dt;  // the slip; xi shrinks along itself, so >= 0
     } else {
       const double ct = dashpot(p.zeta_t, k.m_eff, p.kt, k.dt, exact_);
       ft -= ct * k.vt;
-      f.power += ct * k.vt.squaredNorm();
+      f.d_t = ct * k.vt.squaredNorm();
     }
+    f.p_t = p.kt * xi.dot(xi - xi_rot) / k.dt;
+    f.lost_t = 0.5 * p.kt * (h.xi.squaredNorm() - xi_rot.squaredNorm());
     h.xi = xi;
     f.ft = ft;
     f.e_t = 0.5 * p.kt * xi.squaredNorm();

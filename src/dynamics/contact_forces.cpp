@@ -1,31 +1,10 @@
 // Stage 2: for each contact, the shared kinematics record, the history carried
 // from the last step, the contact law, and the forces and moments booked on
-// both bodies (split by sub-model for the energy books).
+// both bodies (split by sub-model for the energy books), on the mill as a whole
+// and on each of its parts.
 #include "dynamics/stages.hpp"
 
 namespace millsim {
-namespace {
-
-// Mesh contacts keep their history while the normal turns less than this between
-// steps: a ball rolling from one facet of the liner to the next keeps its spring.
-constexpr double kHistoryMatchCos = 0.9848;  // cos(10 deg)
-
-ContactHistory take_history(const std::vector<HistoryEntry>& prev, const Contact& c) {
-  const HistoryEntry* best = nullptr;
-  double best_dot = kHistoryMatchCos;
-  for (const HistoryEntry& e : prev) {
-    if (e.b != c.b) continue;
-    if (c.b >= 0) return e.h;  // a body pair has a single contact
-    const double d = e.normal.dot(c.normal);
-    if (d >= best_dot) {
-      best_dot = d;
-      best = &e;
-    }
-  }
-  return best ? best->h : ContactHistory{};
-}
-
-}  // namespace
 
 void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
   const std::size_t n = m.bodies.size();
@@ -41,10 +20,14 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
   ws.mill_m_n.setZero();
   ws.mill_m_t.setZero();
   ws.mill_m_r.setZero();
+  for (auto& p : ws.parts) p = Workspace::PartLoad{};
   ws.e_n = ws.e_t = ws.e_r = 0;
+  ws.books = Workspace::StepBooks{};
   const Vec3 w_mill = Vec3(0, 0, s.mill_omega);
+  match_history(m, s, ws);
 
-  for (Contact& c : s.contacts) {
+  for (std::size_t ci = 0; ci < s.contacts.size(); ++ci) {
+    Contact& c = s.contacts[ci];
     const Workspace::BodyHot& A = ws.hot[c.a];
     ContactKinematics k;
     k.n = c.normal;
@@ -80,34 +63,64 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     k.w_b = wb;
     k.wall = c.b < 0;
 
-    ContactHistory h = take_history(s.history[c.a], c);
+    const int e = ws.match[ci];
+    ContactHistory h = e >= 0 ? s.history[c.a][e].h : ContactHistory{};
     c.f = ContactForces{};
     m.law->evaluate(m.pair(A.material, mat_b), k, h, c.f);
-    ws.next_history[c.a].push_back(HistoryEntry{c.b, c.normal, h});
+    ws.next_history[c.a].push_back(HistoryEntry{c.b, c.normal, h, c.f.e_t, c.f.e_r, false});
 
-    const Vec3 fn = c.f.fn * k.n;
+    const ContactForces& f = c.f;
+    const Vec3 fn = f.fn * k.n;
     ws.f_n[c.a] += fn;
-    ws.f_t[c.a] += c.f.ft;
+    ws.f_t[c.a] += f.ft;
     ws.m_n[c.a] += k.ra.cross(fn);
-    ws.m_t[c.a] += c.f.ma_t;
-    ws.m_r[c.a] += c.f.m_roll;
-    ws.power[c.a] += c.f.power;
+    ws.m_t[c.a] += f.ma_t;
+    ws.m_r[c.a] += f.m_roll;
+    // The tangential law dissipates at the full slip velocity, whose spin part is
+    // R x f_t . w; a torque model that puts other moments on the bodies withholds
+    // (or adds) the difference. What heats the bodies is what they actually lose.
+    const double d_torque = (k.ra.cross(f.ft) - f.ma_t).dot(s.w[c.a]) + (-k.rb.cross(f.ft) - f.mb_t).dot(wb);
+    const double heat = f.heat(m.dt) + d_torque;
+    ws.power[c.a] += heat;
     if (c.b >= 0) {
       ws.f_n[c.b] -= fn;
-      ws.f_t[c.b] -= c.f.ft;
+      ws.f_t[c.b] -= f.ft;
       ws.m_n[c.b] -= k.rb.cross(fn);
-      ws.m_t[c.b] += c.f.mb_t;
-      ws.m_r[c.b] -= c.f.m_roll;
-      ws.power[c.b] += c.f.power;
+      ws.m_t[c.b] += f.mb_t;
+      ws.m_r[c.b] -= f.m_roll;
+      ws.power[c.b] += heat;
     } else {
-      ws.mill_m_n -= k.rb.cross(fn);
-      ws.mill_m_t += c.f.mb_t;
-      ws.mill_m_r -= c.f.m_roll;
+      const Vec3 mn = -k.rb.cross(fn);
+      ws.mill_m_n += mn;
+      ws.mill_m_t += f.mb_t;
+      ws.mill_m_r -= f.m_roll;
+      Workspace::PartLoad& part = ws.parts[-1 - c.b];
+      part.force -= fn + f.ft;
+      part.moment += mn + f.mb_t - f.m_roll;
     }
-    ws.e_n += c.f.e_n;
-    ws.e_t += c.f.e_t;
-    ws.e_r += c.f.e_r;
+    ws.e_n += f.e_n;
+    ws.e_t += f.e_t;
+    ws.e_r += f.e_r;
+
+    Workspace::StepBooks& b = ws.books;
+    b.spring_power += f.p_n + f.p_t + f.p_r;
+    b.d_n += f.d_n;
+    b.d_t += f.d_t;
+    b.d_r += f.d_r;
+    b.lost_t += f.lost_t;
+    b.lost_r += f.lost_r;
+    b.d_torque += d_torque;
   }
+  // Springs of last step's contacts that no contact continued let go of their energy.
+  for (std::size_t i = 0; i < n; ++i)
+    for (const HistoryEntry& e : s.history[i]) {
+      if (e.taken) continue;
+      ws.books.lost_t += e.e_t;
+      ws.books.lost_r += e.e_r;
+      const double heat = (e.e_t + e.e_r) / m.dt;
+      ws.power[i] += heat;
+      if (e.b >= 0) ws.power[e.b] += heat;
+    }
   s.history.swap(ws.next_history);
   // The motor holds the speed law against the charge: its torque cancels the contact moments.
   s.mill_torque = -(ws.mill_m_n + ws.mill_m_t + ws.mill_m_r).z();

@@ -26,7 +26,8 @@ double potential(const MillModel& m, const MillState& s) {
 double balance_error(const MillModel& m, const MillState& s) {
   const EnergyLedger& e = s.energy;
   const double mech = kinetic_translational(m, s) + kinetic_rotational(m, s) + potential(m, s);
-  return e.work_in - (mech - e.kinetic0 - e.potential0 + e.elastic() - e.elastic0 + e.dissipated());
+  return e.work_in - (mech - e.kinetic0 - e.potential0 + e.elastic() - e.elastic0 + e.dissipated() + e.diss_torque +
+                      e.integrator());
 }
 
 }  // namespace millsim

@@ -1,33 +1,44 @@
 // Stage 3: kick with this step's forces and moments, then drift.
 //   v <- v + dt (F/m + g),  x <- x + dt v                      (symplectic Euler)
 //   pi <- pi + dt R^T M,    free rotation of (pi, q) over dt    (kick, then drift)
-// The step-average velocities of the kick are kept: with them the work of the
-// contact forces equals the kinetic energy change of the kick exactly.
+// The energy books take the work of the forces at the start-of-step velocities
+// (the ones the contact laws saw); the kinetic and potential energy of the step
+// differ from it by a closed form, booked here as the integrator's kick term:
+//   translation  dt^2/(2m) (|F|^2 - m^2 |g|^2)
+//   rotation     dt^2/2 M_b . I^-1 M_b  plus the free-rotation splitting's own change.
 #include "dynamics/rigid_rotation.hpp"
 #include "dynamics/stages.hpp"
 
 namespace millsim {
+namespace {
+
+double spin_energy(const Vec3& principal, const Vec3& pi) { return 0.5 * pi.dot(pi.cwiseQuotient(principal)); }
+
+}  // namespace
 
 void integrate(const MillModel& m, MillState& s, Workspace& ws) {
   const double dt = m.dt;
+  const double g2 = m.gravity.squaredNorm();
+  double kick = 0;
   for (int i = 0; i < m.body_count(); ++i) {
     const BodyModel& b = m.bodies[i];
     const Vec3 f = ws.f_n[i] + ws.f_t[i];
     const Vec3 torque = ws.m_n[i] + ws.m_t[i] + ws.m_r[i];
-    const Vec3 v0 = s.v[i];
     s.v[i] += dt * (f / b.mass + m.gravity);
     s.x[i] += dt * s.v[i];
-    ws.v_mid[i] = 0.5 * (v0 + s.v[i]);
+    kick += 0.5 * dt * dt * (f.squaredNorm() / b.mass - b.mass * g2);
 
     const Mat3 R = s.q[i].toRotationMatrix();
     Vec3 pi = b.principal.cwiseProduct(R.transpose() * s.w[i]);
-    const Vec3 w0 = s.w[i];
-    pi += dt * (R.transpose() * torque);
-    ws.w_mid[i] = 0.5 * (w0 + R * pi.cwiseQuotient(b.principal));
+    const Vec3 mb = R.transpose() * torque;
+    kick += 0.5 * dt * dt * mb.dot(mb.cwiseQuotient(b.principal));
+    pi += dt * mb;
+    const double spin_before = spin_energy(b.principal, pi);
     free_rotation(b.principal, dt, pi, s.q[i]);
+    kick += spin_energy(b.principal, pi) - spin_before;  // 0 for spheres; bounded for the splitting
     s.w[i] = s.q[i].toRotationMatrix() * pi.cwiseQuotient(b.principal);
   }
-  ws.mill_omega_mid = 0.5 * (m.drive.omega_at(s.time) + m.drive.omega_at(s.time + dt));
+  ws.books.kick = kick;
 }
 
 }  // namespace millsim

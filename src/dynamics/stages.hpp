@@ -6,6 +6,8 @@ namespace millsim {
 
 void detect_contacts(const MillModel& m, MillState& s, Workspace& ws);        // contact_detection.cpp
 void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws); // contact_forces.cpp
+void match_history(const MillModel& m, MillState& s, Workspace& ws);          // history_match.cpp (called by the force stage)
+double history_window_cos(const MillModel& m);                                // history_match.cpp
 void integrate(const MillModel& m, MillState& s, Workspace& ws);              // integrator.cpp
 void account_energy(const MillModel& m, MillState& s, Workspace& ws);         // energy_books.cpp
 

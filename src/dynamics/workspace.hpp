@@ -30,12 +30,34 @@ struct Workspace {
 
   // On each body, from this step's contacts (N, N m): normal, tangential, rolling parts.
   std::vector<Vec3> f_n, f_t, m_n, m_t, m_r;
-  std::vector<double> power;  // W dissipated at each body's contacts (heats it: instruments)
+  std::vector<double> power;  // W dissipated at each body's contacts, every book (heats it: instruments)
   Vec3 mill_m_n = Vec3::Zero(), mill_m_t = Vec3::Zero(), mill_m_r = Vec3::Zero();  // on the mill, about the origin
   double e_n = 0, e_t = 0, e_r = 0;  // J, stored in the springs after this step's forces
 
-  std::vector<Vec3> v_mid, w_mid;    // step-average velocities, the ones the kick's work uses
-  double mill_omega_mid = 0;
+  // History matching scratch (history_match.cpp): per contact, the entry of
+  // s.history[a] it continues (-1: new); candidate pairs of mesh contacts.
+  std::vector<int> match;
+  struct Candidate {
+    double dot;
+    int contact, entry;
+  };
+  std::vector<Candidate> candidates;
+
+  // What the charge puts on each mill part this step: force, and moment about the origin.
+  struct PartLoad {
+    Vec3 force = Vec3::Zero(), moment = Vec3::Zero();
+  };
+  std::vector<PartLoad> parts;
+
+  // This step's contributions to the energy books (docs/equations.md, Energy books).
+  struct StepBooks {
+    double spring_power = 0;            // W, into every spring at the laws' own rates
+    double d_n = 0, d_t = 0, d_r = 0;   // W, the mechanisms' dissipation
+    double d_torque = 0;                // W, withheld by the torque model
+    double lost_t = 0, lost_r = 0;      // J, spring energy released without work
+    double kick = 0;                    // J, the integrator's own second-order kinetic term
+  };
+  StepBooks books;
   StageTimes times;
 };
 

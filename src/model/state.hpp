@@ -23,16 +23,29 @@ struct HistoryEntry {
   int b = 0;
   Vec3 normal = Vec3::Zero();  // last normal: matches mesh contacts across triangles
   ContactHistory h;
+  double e_t = 0, e_r = 0;     // J its springs hold: released to the books if no contact takes it
+  bool taken = false;          // set while the next step matches its contacts, one entry to one contact
 };
 
-// Running energy books (J), all since the drive started (t = 0).
+// Running energy books (J), all since the drive started (t = 0). Each book is
+// summed from the sub-models' own dissipation at every contact (docs/equations.md,
+// Energy books), never from the balance, so the balance is a check:
+//   work_in = dE_kin + dE_pot + d(elastic) + diss_n + diss_t + diss_r + diss_torque + integrator.
 struct EnergyLedger {
   double work_in = 0;                        // drive work, integral of torque * omega
-  double diss_n = 0, diss_t = 0, diss_r = 0; // dissipated by normal, tangential, rolling parts
+  double diss_n = 0, diss_t = 0, diss_r = 0; // dissipated by the normal, tangential, rolling mechanisms
+  double diss_torque = 0;  // work the torque model withholds from the bodies' spin (0 for "standard"; signed)
   double elastic_n = 0, elastic_t = 0, elastic_r = 0;  // held in contact springs now
   double kinetic0 = 0, potential0 = 0, elastic0 = 0;   // at t = 0, for the balance
+  // The integrator line's parts: the springs' work at the laws' own rates, the spring
+  // energy released to the books (projection, ended contacts), and the step's own
+  // second-order kinetic term (the kick at t^n forces, the free-rotation splitting).
+  double spring_work = 0, released = 0, kick = 0;
   double dissipated() const { return diss_n + diss_t + diss_r; }
   double elastic() const { return elastic_n + elastic_t + elastic_r; }
+  // The symplectic step's energy error, J (signed, bounded: docs/equations.md).
+  double integrator() const { return spring_work - (elastic() - elastic0) - released - kick; }
+  void open() { work_in = diss_n = diss_t = diss_r = diss_torque = spring_work = released = kick = 0; }
 };
 
 struct MillState {

@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -163,39 +164,114 @@ std::vector<TableReader> TableReader::tables(const std::string& key) const {
   return out;
 }
 
+namespace {
+
+// "interactions[birch,steel]" -> ("interactions", "birch,steel"); "interactions" -> (itself, none).
+std::pair<std::string, std::optional<std::string>> split_selector(const std::string& seg) {
+  const auto open = seg.find('[');
+  if (open == std::string::npos || seg.back() != ']') return {seg, std::nullopt};
+  return {seg.substr(0, open), seg.substr(open + 1, seg.size() - open - 2)};
+}
+
+std::string trimmed(std::string s) {
+  while (!s.empty() && s.front() == ' ') s.erase(s.begin());
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+// An element of an array of tables is picked by its index, by "*" (every one), by
+// its `name`, or, for interactions, by its two materials in either order.
+bool selects(const toml::node& el, std::size_t index, const std::string& sel) {
+  if (sel == "*") return true;
+  char* end = nullptr;
+  const long idx = std::strtol(sel.c_str(), &end, 10);
+  if (!sel.empty() && !*end) return idx >= 0 && static_cast<std::size_t>(idx) == index;
+  const toml::table* t = el.as_table();
+  if (!t) return false;
+  if (auto name = t->get_as<std::string>("name"); name && name->get() == sel) return true;
+  const auto comma = sel.find(',');
+  const toml::array* mats = t->get_as<toml::array>("materials");
+  if (comma == std::string::npos || !mats || mats->size() != 2) return false;
+  const std::string a = trimmed(sel.substr(0, comma)), b = trimmed(sel.substr(comma + 1));
+  const auto* m0 = mats->get_as<std::string>(0);
+  const auto* m1 = mats->get_as<std::string>(1);
+  if (!m0 || !m1) return false;
+  return (m0->get() == a && m1->get() == b) || (m0->get() == b && m1->get() == a);
+}
+
+void assign(toml::table& t, const std::string& leaf, const std::string& value) {
+  try {
+    toml::table parsed = toml::parse("v = " + value);
+    t.insert_or_assign(leaf, *parsed.get("v"));
+  } catch (const toml::parse_error&) {
+    t.insert_or_assign(leaf, value);
+  }
+}
+
+// Walks parts[i..] from cur and sets the leaf in every table the selectors reach;
+// returns how many it set.
+// The resolved path (indices, no selectors) of each key set goes into ctx, so an
+// error in it names the --set that put it there.
+int set_at(toml::node* cur, const std::vector<std::string>& parts, std::size_t i, const std::string& key,
+           const std::string& value, const std::string& resolved, SceneContext& ctx) {
+  if (i + 1 == parts.size()) {
+    toml::table* t = cur->as_table();
+    if (!t) throw InputError("--set " + key + ": parent is not a table");
+    assign(*t, parts.back(), value);
+    ctx.overridden.insert(resolved + parts.back());
+    return 1;
+  }
+  auto [name, sel] = split_selector(parts[i]);
+  if (!sel && cur->as_array()) sel = name;  // "interactions.0": the segment after an array is its selector
+  toml::node* next = cur;
+  if (toml::table* t = cur->as_table()) {
+    if (!t->contains(name)) {
+      if (sel) throw InputError("--set " + key + ": no array '" + name + "'");
+      t->insert_or_assign(name, toml::table{});
+    }
+    next = t->get(name);
+    if (!sel) return set_at(next, parts, i + 1, key, value, resolved + name + ".", ctx);
+  } else if (!cur->as_array()) {
+    throw InputError("--set " + key + ": '" + parts[i] + "' is not a table");
+  }
+  toml::array* a = next->as_array();
+  if (!a) throw InputError("--set " + key + ": '" + name + "' is not an array of tables");
+  int n = 0;
+  for (std::size_t k = 0; k < a->size(); ++k)
+    if (selects(*a->get(k), k, *sel))
+      n += set_at(a->get(k), parts, i + 1, key, value,
+                  resolved + (cur->as_array() ? "" : name + ".") + std::to_string(k) + ".", ctx);
+  if (n == 0) throw InputError("--set " + key + ": no element '" + *sel + "' in that array");
+  return n;
+}
+
+}  // namespace
+
+// Keys are dotted paths; an array of tables takes an index, "*", a name or a
+// material pair: interactions.0.kn, interactions.*.friction,
+// interactions[birch,steel].friction, mill.parts[shell].material.
 void apply_override(toml::table& root, const std::string& assignment, SceneContext& ctx) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) throw InputError("--set " + assignment + ": expected key=value");
   const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
   std::vector<std::string> parts;
-  std::stringstream ss(key);
-  for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
-  toml::node* cur = &root;
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    const std::string& p = parts[i];
-    toml::node* next = nullptr;
-    if (auto* t = cur->as_table()) {
-      if (!t->contains(p)) t->insert_or_assign(p, toml::table{});
-      next = t->get(p);
-    } else if (auto* a = cur->as_array()) {
-      char* end = nullptr;
-      const long idx = std::strtol(p.c_str(), &end, 10);
-      if (*end || idx < 0 || static_cast<std::size_t>(idx) >= a->size())
-        throw InputError("--set " + key + ": no element '" + p + "' in that array");
-      next = a->get(static_cast<std::size_t>(idx));
+  // Split on dots outside brackets (a material name may not hold a dot, but keep it simple and safe).
+  std::string cur;
+  int depth = 0;
+  for (char ch : key) {
+    if (ch == '[') ++depth;
+    if (ch == ']') --depth;
+    if (ch == '.' && depth == 0) {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += ch;
     }
-    if (!next) throw InputError("--set " + key + ": '" + p + "' is not a table");
-    cur = next;
   }
-  toml::table* t = cur->as_table();
-  if (!t) throw InputError("--set " + key + ": parent is not a table");
-  try {
-    toml::table parsed = toml::parse("v = " + value);
-    t->insert_or_assign(parts.back(), *parsed.get("v"));
-  } catch (const toml::parse_error&) {
-    t->insert_or_assign(parts.back(), value);
-  }
-  ctx.overridden.insert(key);
+  parts.push_back(cur);
+  for (const auto& p : parts)
+    if (p.empty()) throw InputError("--set " + key + ": empty key segment");
+  set_at(&root, parts, 0, key, value, "", ctx);
 }
 
 namespace {

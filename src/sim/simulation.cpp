@@ -33,7 +33,7 @@ RunResult run_simulation(const MillModel& m, MillState& s, Workspace& ws, RunObs
     drive_t0 = Clock::now();
     // The books open when the drive starts; springs keep what settling left in them.
     EnergyLedger& e = s.energy;
-    e.work_in = e.diss_n = e.diss_t = e.diss_r = 0;
+    e.open();
     e.kinetic0 = kinetic_translational(m, s) + kinetic_rotational(m, s);
     e.potential0 = potential(m, s);
     e.elastic0 = e.elastic();
