@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <exception>
 #include <stdexcept>
@@ -14,6 +15,9 @@ namespace {
 // Chunk (and series buffer) ceiling: large enough for efficient I/O, far below
 // HDF5's 4 GiB chunk limit, and small enough that many open series stay cheap.
 constexpr std::size_t kMaxChunkBytes = std::size_t{4} << 20;
+// Level 1 keeps most of the gain of higher levels on shuffled floats at a
+// fraction of the time (docs/output-format.md, File sizes).
+constexpr int kDeflateLevel = 1;
 
 // Owns one HDF5 identifier.
 class Id {
@@ -428,6 +432,31 @@ void H5Writer::write_strings(const std::string& path, const std::vector<std::str
   at.check(dataset.close(), "cannot close dataset");
 }
 
+void H5Writer::write_ints(const std::string& path, const std::vector<std::int64_t>& data,
+                          const std::vector<std::size_t>& dims) {
+  if (!impl_ || impl_->closed) throw std::logic_error("H5Writer::write_ints: file is closed");
+  if (product(dims) != data.size())
+    throw std::invalid_argument("H5Writer::write_ints: '" + path + "' has " + std::to_string(data.size()) +
+                                " values but dims hold " + std::to_string(product(dims)));
+  std::vector<std::int32_t> values(data.size());
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (data[i] < INT32_MIN || data[i] > INT32_MAX)
+      throw std::invalid_argument("H5Writer::write_ints: '" + path + "' value out of int32 range");
+    values[i] = static_cast<std::int32_t>(data[i]);
+  }
+  const Where at(impl_->path, quoted(path));
+  auto [parent, name] = impl_->parent_of(path);
+  Id space = make_space(std::vector<hsize_t>(dims.begin(), dims.end()), nullptr, at);
+  Id dcpl = untimed_plist(H5P_DATASET_CREATE, at);
+  Id dataset = at.id(H5Dcreate2(parent.get(), name.c_str(), H5T_STD_I32LE, space.get(), impl_->lcpl.get(),
+                                dcpl.get(), H5P_DEFAULT),
+                     H5Dclose, "cannot create dataset");
+  if (!values.empty())
+    at.check(H5Dwrite(dataset.get(), H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
+             "cannot write dataset");
+  at.check(dataset.close(), "cannot close dataset");
+}
+
 void H5Writer::set_attr(const std::string& object_path, const std::string& name,
                         const std::string& value) {
   if (!impl_ || impl_->closed) throw std::logic_error("H5Writer::set_attr: file is closed");
@@ -451,11 +480,23 @@ void H5Writer::set_attr(const std::string& object_path, const std::string& name,
 
 Series& H5Writer::series(const std::string& path, const std::vector<std::size_t>& row_dims,
                          std::size_t chunk_rows) {
+  SeriesLayout layout;
+  layout.chunk_rows = chunk_rows;
+  return series(path, row_dims, layout);
+}
+
+Series& H5Writer::series(const std::string& path, const std::vector<std::size_t>& row_dims,
+                         const SeriesLayout& layout) {
   if (!impl_ || impl_->closed) throw std::logic_error("H5Writer::series: file is closed");
-  if (chunk_rows == 0) throw std::invalid_argument("H5Writer::series: chunk_rows must be positive");
+  if (layout.chunk_rows == 0) throw std::invalid_argument("H5Writer::series: chunk_rows must be positive");
   const std::size_t row_size = product(row_dims);
   if (row_size == 0) throw std::invalid_argument("H5Writer::series: '" + path + "' has an empty row");
-  chunk_rows = std::clamp<std::size_t>(kMaxChunkBytes / (row_size * sizeof(double)), 1, chunk_rows);
+  std::vector<hsize_t> row_chunk(row_dims.begin(), row_dims.end());
+  if (layout.chunk_lead > 0 && !row_chunk.empty())
+    row_chunk[0] = std::min<hsize_t>(row_chunk[0], layout.chunk_lead);
+  // The buffer holds whole rows in doubles, so it, not the chunk, sets the bound.
+  const std::size_t chunk_rows =
+      std::clamp<std::size_t>(kMaxChunkBytes / (row_size * sizeof(double)), 1, layout.chunk_rows);
 
   const Where at(impl_->path, quoted(path));
   auto [parent, name] = impl_->parent_of(path);
@@ -466,23 +507,23 @@ Series& H5Writer::series(const std::string& path, const std::vector<std::size_t>
   for (const std::size_t d : row_dims) {
     dims.push_back(d);
     max_dims.push_back(d);
-    chunk.push_back(d);
   }
+  chunk.insert(chunk.end(), row_chunk.begin(), row_chunk.end());
   Id space = make_space(dims, &max_dims, at);
   Id dcpl = untimed_plist(H5P_DATASET_CREATE, at);
   at.check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), "cannot set chunking");
   // An explicit fill value pins the bytes of the unwritten tail of the last chunk.
   const double zero = 0.0;
   at.check(H5Pset_fill_value(dcpl.get(), H5T_NATIVE_DOUBLE, &zero), "cannot set fill value");
-  // zlib is deterministic for a given build; shuffle makes doubles compress.
+  // zlib is deterministic for a given build; shuffle makes floats compress.
   if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
     at.check(H5Pset_shuffle(dcpl.get()), "cannot set shuffle filter");
-    at.check(H5Pset_deflate(dcpl.get(), 1), "cannot set deflate filter");
+    at.check(H5Pset_deflate(dcpl.get(), kDeflateLevel), "cannot set deflate filter");
   }
 
   auto state = std::make_unique<Series::Impl>();
-  state->dataset = at.id(H5Dcreate2(parent.get(), name.c_str(), H5T_IEEE_F64LE, space.get(),
-                                    impl_->lcpl.get(), dcpl.get(), H5P_DEFAULT),
+  state->dataset = at.id(H5Dcreate2(parent.get(), name.c_str(), layout.float32 ? H5T_IEEE_F32LE : H5T_IEEE_F64LE,
+                                    space.get(), impl_->lcpl.get(), dcpl.get(), H5P_DEFAULT),
                          H5Dclose, "cannot create series");
   state->file = impl_->path;
   state->path = path;
@@ -596,6 +637,17 @@ std::vector<double> H5Reader::read(const std::string& path) const {
     at.check(H5Dread(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
              "cannot read dataset");
   return values;
+}
+
+H5Reader::NumberType H5Reader::number_type(const std::string& path) const {
+  const Where at(impl_->path, quoted(path));
+  Id dataset = impl_->open_dataset(path, at);
+  Id type = at.id(H5Dget_type(dataset.get()), H5Tclose, "cannot get type");
+  if (!is_numeric(type.get())) at.fail("not a numeric dataset");
+  NumberType t;
+  t.is_float = H5Tget_class(type.get()) == H5T_FLOAT;
+  t.bytes = H5Tget_size(type.get());
+  return t;
 }
 
 std::vector<std::string> H5Reader::read_strings(const std::string& path) const {

@@ -20,7 +20,19 @@ namespace millsim::io {
 
 class H5Writer;
 
-// Extendable float64 dataset of shape [rows, row_dims...], filled row by row.
+// How a series is laid out on disk. Rows are always appended as doubles.
+struct SeriesLayout {
+  // Upper bound on rows per chunk; lowered so one chunk stays within 4 MiB.
+  std::size_t chunk_rows = 256;
+  // Entries of the first row dimension per chunk (0: all). A [T,N,3] body
+  // series chunked [rows, 1, 3] stores each body's samples side by side, so
+  // shuffle + deflate sees slowly changing values instead of unrelated bodies.
+  std::size_t chunk_lead = 0;
+  // Stored as IEEE float32 (rounded to nearest on write) instead of float64.
+  bool float32 = false;
+};
+
+// Extendable float64 (or float32, see SeriesLayout) dataset of shape [rows, row_dims...], filled row by row.
 // Rows are buffered until a whole chunk is ready so each HDF5 write covers one
 // chunk exactly: no partial-chunk rewrites, and no recompression.
 class Series {
@@ -63,6 +75,11 @@ class H5Writer {
   // file stays a plain function of the data. Values must not contain '\0'.
   void write_strings(const std::string& path, const std::vector<std::string>& values);
 
+  // Int32 dataset (mesh connectivity, which XDMF readers expect as integers);
+  // values outside the int32 range throw std::invalid_argument.
+  void write_ints(const std::string& path, const std::vector<std::int64_t>& data,
+                  const std::vector<std::size_t>& dims);
+
   // Scalar attribute on a group or dataset, replacing any attribute of that
   // name. A missing object is created as a group (with its parents).
   void set_attr(const std::string& object_path, const std::string& name, const std::string& value);
@@ -74,6 +91,8 @@ class H5Writer {
   // the in-memory buffer) stays within 4 MiB.
   Series& series(const std::string& path, const std::vector<std::size_t>& row_dims,
                  std::size_t chunk_rows = 256);
+  Series& series(const std::string& path, const std::vector<std::size_t>& row_dims,
+                 const SeriesLayout& layout);
 
   // Flushes every series and closes the file; later calls do nothing.
   void close();
@@ -98,6 +117,12 @@ class H5Reader {
   std::vector<std::size_t> dims(const std::string& path) const;
   // Any integer or float dataset, converted to double, row-major.
   std::vector<double> read(const std::string& path) const;
+  // Stored element type of a numeric dataset: float or integer, and bytes per value.
+  struct NumberType {
+    bool is_float = true;
+    std::size_t bytes = 8;
+  };
+  NumberType number_type(const std::string& path) const;
   // Fixed- or variable-length string dataset, flattened row-major.
   std::vector<std::string> read_strings(const std::string& path) const;
 
