@@ -19,9 +19,16 @@ namespace millsim {
 
 enum class CollisionBackend { Analytic, Bullet };
 
+enum class ChargeOutput { Full, None };
+enum class OutputPrecision { Float64, Float32 };
+
 struct OutputModel {
   double rate = 100;               // Hz, whole charge, mill and energy
   double instrumented_rate = 1000; // Hz, instrumented bodies only
+  // The per-body series (/bodies/position ...) are what make run files large.
+  ChargeOutput charge = ChargeOutput::Full;
+  double charge_rate = 100;        // Hz, per-body series; rate divided by a whole number
+  OutputPrecision precision = OutputPrecision::Float64;  // body poses and velocities
 };
 
 struct PlacementModel {

@@ -128,6 +128,24 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   const TableReader out = top.table("output");
   m.output.rate = out.positive("rate", 100.0);
   m.output.instrumented_rate = out.positive("instrumented_rate", 1000.0);
+  const std::string charge_out = out.string("charge", "full");
+  if (charge_out != "full" && charge_out != "none") out.fail("charge", "must be \"full\" or \"none\"");
+  m.output.charge = charge_out == "full" ? ChargeOutput::Full : ChargeOutput::None;
+  if (m.output.charge == ChargeOutput::Full) {
+    m.output.charge_rate = out.positive("charge_rate", m.output.rate);
+    // Charge samples must fall on output samples, so readers can pair them with /mill/angle.
+    const double ratio = m.output.rate / m.output.charge_rate;
+    if (ratio < 1 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+      std::ostringstream rate;
+      rate << m.output.rate;
+      out.fail("charge_rate", "must be output.rate divided by a whole number (output.rate = " + rate.str() + " Hz)");
+    }
+  } else if (out.has("charge_rate")) {
+    out.fail("charge_rate", "has no effect with output.charge = \"none\"");
+  }
+  const std::string precision = out.string("precision", "float64");
+  if (precision != "float64" && precision != "float32") out.fail("precision", "must be \"float64\" or \"float32\"");
+  m.output.precision = precision == "float32" ? OutputPrecision::Float32 : OutputPrecision::Float64;
 
   const TableReader mill = top.table("mill");
   m.mill_radius = mill.number("radius", 0.0);
