@@ -136,11 +136,21 @@ RunData read_run(const std::string& file) {
   io::H5Reader h(file);
   RunData r;
   r.file = file;
-  for (const char* p : {"/time", "/mill/angle", "/bodies/position", "/bodies/orientation", "/bodies/radius",
-                        "/bodies/length", "/bodies/shape", "/bodies/name"})
+  for (const char* p : {"/time", "/mill/angle", "/bodies/radius", "/bodies/length", "/bodies/shape", "/bodies/name"})
     if (!h.has(p)) throw InputError(file + ": not a millsim run file (no " + std::string(p) + ")");
+  if (!h.has("/bodies/position") || !h.has("/bodies/orientation"))
+    throw InputError(file + ": the run has no per-body series (written with output.charge = \"none\"); rendering needs them");
   r.time = h.read("/time");
   r.mill_angle = h.read("/mill/angle");
+  // output.charge_rate below output.rate: body samples fall on every charge_stride-th output sample.
+  if (h.has("/bodies/time")) {
+    const std::int64_t stride = h.attr_int("/", "charge_stride");
+    std::vector<double> angle;
+    for (std::size_t k = 0; k * stride < r.mill_angle.size(); ++k) angle.push_back(r.mill_angle[k * stride]);
+    r.time = h.read("/bodies/time");
+    r.mill_angle = std::move(angle);
+    r.mill_angle.resize(std::min(r.mill_angle.size(), r.time.size()));
+  }
   r.mill_radius = h.read("/mill/radius").at(0);
   r.mill_length = h.read("/mill/length").at(0);
   r.names = h.read_strings("/bodies/name");

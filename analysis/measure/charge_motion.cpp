@@ -11,7 +11,11 @@ namespace millsim::measure {
 
 ChargeMotion charge_motion(const std::string& run, double from, int bins) {
   io::H5Reader f(run);
-  const std::vector<double> t = f.read("/time"), x = f.read("/bodies/position"), v = f.read("/bodies/velocity");
+  if (!f.has("/bodies/position") || !f.has("/bodies/velocity"))
+    throw InputError(run + ": the run has no per-body series (written with output.charge = \"none\"); charge motion needs them");
+  // /bodies/time is the per-body series' own clock (output.charge_rate); older runs share /time.
+  const std::vector<double> t = f.read(f.has("/bodies/time") ? "/bodies/time" : "/time");
+  const std::vector<double> x = f.read("/bodies/position"), v = f.read("/bodies/velocity");
   const std::vector<double> radius = f.read("/bodies/radius"), instrumented = f.read("/bodies/instrumented");
   const double R = f.read("/mill/radius")[0];
   const std::size_t n = radius.size();

@@ -13,6 +13,13 @@
 
 namespace millsim::io {
 
+namespace {
+// Rows per chunk (upper bounds; h5file keeps a chunk within 4 MiB). Large
+// chunks compress better; docs/output-format.md gives the measured sizes.
+constexpr std::size_t kBodyChunkRows = 256;
+constexpr std::size_t kProbeChunkRows = 4096;
+}  // namespace
+
 struct RunWriter::Impl final : InstrumentSink {
   H5Writer file;
   InstrumentBank bank;
@@ -49,7 +56,9 @@ struct RunWriter::Impl final : InstrumentSink {
   }
 
   std::size_t n;
-  Series *time, *pos, *quat, *vel, *omega;
+  std::int64_t charge_stride = 1;  // output samples per charge sample
+  std::int64_t outputs = 0;        // output samples written so far
+  Series *time, *charge_time = nullptr, *pos = nullptr, *quat = nullptr, *vel = nullptr, *omega = nullptr;
   Series *mill_angle, *mill_omega, *mill_torque, *mill_torque_now, *contacts;
   Series *ek, *ekt, *ekr, *ep, *eel, *win, *dis, *dis_n, *dis_t, *dis_r;
   struct Probe {
@@ -84,6 +93,7 @@ struct RunWriter::Impl final : InstrumentSink {
     std::vector<std::string> parts;
     for (const auto& p : m.parts) parts.push_back(p.name);
     if (!parts.empty()) file.write_strings("/mill/parts", parts);
+    write_part_meshes(m);
     file.write("/mill/radius", {m.mill_radius}, {});
     file.write("/mill/length", {m.mill_length}, {});
     file.set_attr("/mill", "lifters", static_cast<std::int64_t>(m.lifters));
@@ -104,15 +114,26 @@ struct RunWriter::Impl final : InstrumentSink {
     file.set_attr("/", "settle_time", m.settle_time);
     file.set_attr("/", "output_rate", 1.0 / (output_stride(m) * m.dt));
     file.set_attr("/", "instrumented_rate", 1.0 / (instrumented_stride(m) * m.dt));
+    const bool full = m.output.charge == ChargeOutput::Full;
+    charge_stride = full ? std::max<std::int64_t>(1, std::llround(m.output.rate / m.output.charge_rate)) : 0;
+    file.set_attr("/", "charge", std::string(full ? "full" : "none"));
+    file.set_attr("/", "charge_rate", full ? 1.0 / (charge_stride * output_stride(m) * m.dt) : 0.0);
+    file.set_attr("/", "charge_stride", charge_stride);
+    const bool f32 = m.output.precision == OutputPrecision::Float32;
+    file.set_attr("/", "precision", std::string(f32 ? "float32" : "float64"));
     file.set_attr("/", "gravity_y", m.gravity.y());
     file.set_attr("/", "contact_law", m.law->names().normal + "/" + m.law->names().tangential + "/" +
                                           m.law->names().torque + "/" + m.law->names().rolling);
 
     time = &file.series("/time", {});
-    pos = &file.series("/bodies/position", {n, 3});
-    quat = &file.series("/bodies/orientation", {n, 4});
-    vel = &file.series("/bodies/velocity", {n, 3});
-    omega = &file.series("/bodies/angular_velocity", {n, 3});
+    if (full) {
+      const SeriesLayout per_body = body_layout(f32);
+      charge_time = &file.series("/bodies/time", {});
+      pos = &file.series("/bodies/position", {n, 3}, per_body);
+      quat = &file.series("/bodies/orientation", {n, 4}, per_body);
+      vel = &file.series("/bodies/velocity", {n, 3}, per_body);
+      omega = &file.series("/bodies/angular_velocity", {n, 3}, per_body);
+    }
     mill_angle = &file.series("/mill/angle", {});
     mill_omega = &file.series("/mill/omega", {});
     mill_torque = &file.series("/mill/torque", {});
@@ -132,40 +153,70 @@ struct RunWriter::Impl final : InstrumentSink {
       const std::string g = "/instruments/" + m.bodies[spec.body].name;
       file.set_attr(g, "body_index", static_cast<std::int64_t>(spec.body));
       Sensors k;
+      SeriesLayout fast;  // kHz sensors: long chunks compress better
+      fast.chunk_rows = kProbeChunkRows;
       if (spec.gyro) {
         file.set_attr(g + "/gyro", "rate", 1.0 / (std::max<std::int64_t>(1, std::llround(1.0 / (spec.gyro->rate * m.dt))) * m.dt));
         file.set_attr(g + "/gyro", "noise_sd", spec.gyro->noise ? spec.gyro->noise_sd : 0.0);
         file.set_attr(g + "/gyro", "range", spec.gyro->saturate ? spec.gyro->range : 0.0);
-        k.gyro_t = &file.series(g + "/gyro/time", {});
-        k.gyro = &file.series(g + "/gyro/measured", {3});
-        k.gyro_clean = &file.series(g + "/gyro/clean", {3});
+        k.gyro_t = &file.series(g + "/gyro/time", {}, fast);
+        k.gyro = &file.series(g + "/gyro/measured", {3}, fast);
+        k.gyro_clean = &file.series(g + "/gyro/clean", {3}, fast);
       }
       if (spec.accel) {
         file.write(g + "/accelerometers/offsets", {spec.accel->offsets[0].x(), spec.accel->offsets[0].y(),
                                                    spec.accel->offsets[0].z(), spec.accel->offsets[1].x(),
                                                    spec.accel->offsets[1].y(), spec.accel->offsets[1].z()}, {2, 3});
-        k.acc_t = &file.series(g + "/accelerometers/time", {});
-        k.acc = &file.series(g + "/accelerometers/measured", {2, 3});
-        k.acc_clean = &file.series(g + "/accelerometers/clean", {2, 3});
+        k.acc_t = &file.series(g + "/accelerometers/time", {}, fast);
+        k.acc = &file.series(g + "/accelerometers/measured", {2, 3}, fast);
+        k.acc_clean = &file.series(g + "/accelerometers/clean", {2, 3}, fast);
       }
       if (spec.thermal) {
-        k.temp_t = &file.series(g + "/temperature/time", {});
-        k.temp = &file.series(g + "/temperature/kelvin", {});
-        k.heat = &file.series(g + "/temperature/heat_in", {});
+        k.temp_t = &file.series(g + "/temperature/time", {}, fast);
+        k.temp = &file.series(g + "/temperature/kelvin", {}, fast);
+        k.heat = &file.series(g + "/temperature/heat_in", {}, fast);
       }
       if (spec.camera) {
-        k.cam_t = &file.series(g + "/camera/time", {});
-        k.cam = &file.series(g + "/camera/position", {2});
+        k.cam_t = &file.series(g + "/camera/time", {}, fast);
+        k.cam = &file.series(g + "/camera/position", {2}, fast);
       }
       sensors.push_back(k);
     }
     for (int i = m.charge_count; i < m.body_count(); ++i) {
       const std::string g = "/instrumented/" + m.bodies[i].name;
       file.set_attr(g, "body_index", static_cast<std::int64_t>(i));
-      probes.push_back(Probe{i, &file.series(g + "/time", {}), &file.series(g + "/position", {3}),
-                             &file.series(g + "/orientation", {4}), &file.series(g + "/velocity", {3}),
-                             &file.series(g + "/angular_velocity", {3}),
-                             &file.series(g + "/angular_velocity_body", {3})});
+      SeriesLayout probe;
+      probe.chunk_rows = kProbeChunkRows;
+      probe.float32 = f32;
+      SeriesLayout probe_time = probe;
+      probe_time.float32 = false;  // float32 would merge samples 1 ms apart after ~8 s
+      probes.push_back(Probe{i, &file.series(g + "/time", {}, probe_time), &file.series(g + "/position", {3}, probe),
+                             &file.series(g + "/orientation", {4}, probe), &file.series(g + "/velocity", {3}, probe),
+                             &file.series(g + "/angular_velocity", {3}, probe),
+                             &file.series(g + "/angular_velocity_body", {3}, probe)});
+    }
+  }
+
+  // Chunks of whole rows: a reader of one time sample (render, XDMF) touches
+  // one chunk per series.
+  SeriesLayout body_layout(bool f32) const {
+    SeriesLayout l;
+    l.chunk_rows = kBodyChunkRows;
+    l.float32 = f32;
+    return l;
+  }
+
+  // In the mill frame (the mill angle rotates them about +z): what a viewer
+  // of the run needs without the scene's mesh files.
+  void write_part_meshes(const MillModel& m) {
+    for (const MeshPart& p : m.parts) {
+      const std::string g = "/mill/parts_mesh/" + p.name;
+      std::vector<double> v;
+      for (const Vec3& x : p.mesh.vertices) v.insert(v.end(), {x.x(), x.y(), x.z()});
+      std::vector<std::int64_t> t;
+      for (const auto& f : p.mesh.triangles) t.insert(t.end(), {f[0], f[1], f[2]});
+      file.write(g + "/vertices", v, {p.mesh.vertices.size(), 3});
+      file.write_ints(g + "/triangles", t, {p.mesh.triangles.size(), 3});
     }
   }
 };
@@ -193,6 +244,26 @@ RunWriter::~RunWriter() {
 void RunWriter::on_output(const MillModel& m, const MillState& s, double torque_mean) {
   Impl& f = *impl_;
   put(f.time, s.time);
+  put(f.mill_angle, s.mill_angle);
+  put(f.mill_omega, s.mill_omega);
+  put(f.mill_torque, torque_mean);
+  put(f.mill_torque_now, s.mill_torque);
+  put(f.contacts, static_cast<double>(s.contacts.size()));
+  const double kt = kinetic_translational(m, s), kr = kinetic_rotational(m, s);
+  put(f.ek, kt + kr);
+  put(f.ekt, kt);
+  put(f.ekr, kr);
+  put(f.ep, potential(m, s));
+  put(f.eel, s.energy.elastic());
+  put(f.win, s.energy.work_in);
+  put(f.dis, s.energy.dissipated());
+  put(f.dis_n, s.energy.diss_n);
+  put(f.dis_t, s.energy.diss_t);
+  put(f.dis_r, s.energy.diss_r);
+  const bool charge_sample = f.charge_stride > 0 && f.outputs % f.charge_stride == 0;
+  ++f.outputs;
+  if (!charge_sample) return;
+  put(f.charge_time, s.time);
   auto& row = f.row;
   auto vecs = [&](Series* ser, const std::vector<Vec3>& v) {
     row.resize(3 * f.n);
@@ -212,22 +283,6 @@ void RunWriter::on_output(const MillModel& m, const MillState& s, double torque_
     row[4 * i + 3] = q.z();
   }
   f.quat->append(row.data());
-  put(f.mill_angle, s.mill_angle);
-  put(f.mill_omega, s.mill_omega);
-  put(f.mill_torque, torque_mean);
-  put(f.mill_torque_now, s.mill_torque);
-  put(f.contacts, static_cast<double>(s.contacts.size()));
-  const double kt = kinetic_translational(m, s), kr = kinetic_rotational(m, s);
-  put(f.ek, kt + kr);
-  put(f.ekt, kt);
-  put(f.ekr, kr);
-  put(f.ep, potential(m, s));
-  put(f.eel, s.energy.elastic());
-  put(f.win, s.energy.work_in);
-  put(f.dis, s.energy.dissipated());
-  put(f.dis_n, s.energy.diss_n);
-  put(f.dis_t, s.energy.diss_t);
-  put(f.dis_r, s.energy.diss_r);
 }
 
 void RunWriter::on_step(const MillModel& m, const MillState& s, const Workspace& ws, std::int64_t step_index) {
