@@ -147,7 +147,7 @@ TEST_F(Cli, BadInputExitsNonZeroNamingFileAndKeyAndWritesNothing) {
   }
   // Overrides are named as such.
   const fs::path sc = write("good.toml", base);
-  Result r = run(sc.string() + " --set contact.alpha=2 --duration 0.01 --quiet --out " + (dir / "out.h5").string());
+  Result r = run(sc.string() + " --set contact.torque=\"scaled\" --set contact.alpha=2 --duration 0.01 --quiet --out " + (dir / "out.h5").string());
   EXPECT_NE(r.rc, 0);
   EXPECT_NE(r.err.find("--set contact.alpha: must be in [0, 1]"), std::string::npos) << r.err;
   r = run(sc.string() + " --set charge.colour=1 --duration 0.01 --quiet --out " + (dir / "out.h5").string());

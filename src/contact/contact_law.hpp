@@ -3,6 +3,7 @@
 // order (the tangential cap and the rolling cap read the normal force).
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "contact/submodels.hpp"
 
@@ -14,6 +15,15 @@ struct ContactLawNames {
   std::string torque = "standard";
   std::string rolling = "none";
 };
+
+// Which registered models read a contact.<key> parameter: "torque model 'scaled'",
+// ... (empty when none does). Found by building each model once with a recording
+// reader, so a model's keys are whatever its factory reads, declared nowhere else.
+std::vector<std::string> contact_key_readers(const std::string& key);
+// Every contact.<key> some registered model reads.
+std::vector<std::string> contact_param_keys();
+// The selected models' keys among them.
+std::vector<std::string> contact_param_keys(const ContactLawNames& names);
 
 class ContactLaw {
  public:

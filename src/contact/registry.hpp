@@ -35,6 +35,27 @@ std::vector<std::string> model_names() {
   return names;
 }
 
+// The interaction (pair) keys a model reads, e.g. rolling_friction: declared next to
+// its registration, so that a scene giving one to a model that ignores it is refused.
+template <class Base>
+std::map<std::string, std::vector<std::string>>& pair_key_table() {
+  static std::map<std::string, std::vector<std::string>> table;
+  return table;
+}
+
+template <class Base>
+bool register_pair_keys(const std::string& name, std::vector<std::string> keys) {
+  pair_key_table<Base>()[name] = std::move(keys);
+  return true;
+}
+
+template <class Base>
+std::vector<std::string> pair_keys(const std::string& name) {
+  auto& t = pair_key_table<Base>();
+  auto it = t.find(name);
+  return it == t.end() ? std::vector<std::string>{} : it->second;
+}
+
 // Returns nullptr when the name is unknown; the caller reports it with the scene key.
 template <class Base>
 std::unique_ptr<Base> make_model(const std::string& name, const ParamFn& param) {

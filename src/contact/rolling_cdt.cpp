@@ -35,5 +35,7 @@ class CdtRolling final : public RollingModel {
 const bool registered =
     register_model<RollingModel>("cdt", [](const ParamFn&) { return std::make_unique<CdtRolling>(); });
 
+const bool keys = register_pair_keys<RollingModel>("cdt", {"rolling_friction"});
+
 }  // namespace
 }  // namespace millsim

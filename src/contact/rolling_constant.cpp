@@ -35,5 +35,7 @@ const bool registered = register_model<RollingModel>("constant", [](const ParamF
   return std::make_unique<ConstantRolling>(omega0);
 });
 
+const bool keys = register_pair_keys<RollingModel>("constant", {"rolling_friction"});
+
 }  // namespace
 }  // namespace millsim

@@ -42,5 +42,7 @@ class EpsdRolling final : public RollingModel {
 const bool registered = register_model<RollingModel>(
     "epsd", [](const ParamFn&) { return std::make_unique<EpsdRolling>(); });
 
+const bool keys = register_pair_keys<RollingModel>("epsd", {"rolling_friction", "rolling_stiffness", "rolling_damping"});
+
 }  // namespace
 }  // namespace millsim

@@ -59,7 +59,8 @@ def main():
                     help="s between thermo rows (default: the run's own output spacing)")
     ap.add_argument("--skin", type=float, default=0.005)
     ap.add_argument("--rolling", action="store_true",
-                    help="rolling_friction cdt, coefficientRollingFriction = the scene's rolling_friction")
+                    help="rolling_friction cdt, coefficientRollingFriction = --mu-r unless the scene gives rolling_friction")
+    ap.add_argument("--mu-r", type=float, default=0.0, help="rolling friction for pairs whose scene entry has none")
     ap.add_argument("--track", default="",
                     help="dump this instrumented body (name, as in /bodies/name) to track.dump")
     ap.add_argument("--track-every", type=int, default=10, help="steps between track.dump rows")
@@ -113,7 +114,7 @@ def main():
         meff = mj if mi is None else mi if mj is None else mi * mj / (mi + mj)
         zn = it["damping_n"]
         zt = it.get("damping_t", zn)
-        return dict(kn=it["kn"], kt=it["kt"], mu=it["friction"], mur=it.get("rolling_friction", 0.0), meff=meff,
+        return dict(kn=it["kn"], kt=it["kt"], mu=it["friction"], mur=it.get("rolling_friction", a.mu_r), meff=meff,
                     gn=2 * zn * math.sqrt(meff * it["kn"]),
                     gt=2 * zt * math.sqrt(meff * it["kt"]))
 

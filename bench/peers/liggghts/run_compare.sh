@@ -8,7 +8,7 @@
 # One core each, one after the other. Environment:
 #   SEED=N        simulation.seed (default: the scene's); LIGGGHTS starts from millsim's state of that seed
 #   ROLLING=1     rolling resistance on both sides: millsim contact.rolling = "constant",
-#                 LIGGGHTS rolling_friction cdt, mu_r = each interaction's rolling_friction
+#                 LIGGGHTS rolling_friction cdt, mu_r = MU_R (default 0.02) on every pair
 #   SOLID=0       keep the scene's inertias (default 1: millsim gets LIGGGHTS' solid-sphere 2/5 m r^2)
 #   TRACK=0       no tracked-ball comparison (default 1: the instrumented ball through millsim compare)
 #   SKIP=S        s of the driven phase left out of the means (default 2 when DRIVEN >= 10, else 0)
@@ -64,8 +64,8 @@ if [ -n "${OUTPUT_RATE:-}" ]; then
     MIFLAGS+=(--output-interval "$("$PY" -c "print(1.0/float('$OUTPUT_RATE'))")")
 fi
 if [ "$ROLLING" = 1 ]; then
-    SETS+=(--set contact.rolling='"constant"')
-    MIFLAGS+=(--rolling)
+    SETS+=(--set contact.rolling='"constant"' --set "interactions.*.rolling_friction=${MU_R:-0.02}")
+    MIFLAGS+=(--rolling --mu-r "${MU_R:-0.02}")
 fi
 if [ "$SOLID" = 1 ]; then
     # LIGGGHTS' spheres are solid: I = 2/5 m r^2, from the scene's masses and diameters
