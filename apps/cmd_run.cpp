@@ -1,4 +1,4 @@
-// millsim run SCENE --out RUN.h5 [--duration S] [--seed N] [--set key=value ...]
+// millsim run SCENE --out RUN.h5 [--duration S] [--seed N] [--set key=value ...] [--restart OLD.h5]
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +10,7 @@
 #include "io/run_writer.hpp"
 #include "progress.hpp"
 #include "scene/load_scene.hpp"
+#include "scene/start_file.hpp"
 
 namespace millsim::apps {
 namespace {
@@ -22,6 +23,7 @@ struct RunArgs {
   double duration = -1;
   std::int64_t seed = -1;
   std::vector<std::string> sets;
+  std::string restart;
   bool quiet = false;
 };
 
@@ -29,7 +31,16 @@ int run(const RunArgs& a) {
   std::vector<std::string> overrides = a.sets;
   if (a.duration >= 0) overrides.push_back("simulation.duration=" + std::to_string(a.duration));
   if (a.seed >= 0) overrides.push_back("simulation.seed=" + std::to_string(a.seed));
-  const MillModel m = load_scene(a.scene, overrides);
+  const MillModel m = [&] {
+    MillModel loaded = load_scene(a.scene, overrides);
+    if (a.restart.empty()) return loaded;
+    const RunStart r = restart_from(a.restart, loaded);
+    // The drive is a function of time from t = 0, so the mill's pose is not carried over.
+    if (!a.quiet)
+      std::fprintf(stderr, "millsim run: bodies from %s at t = %.4g s; the mill angle restarts at 0 (it was %.4g rad)\n",
+                   a.restart.c_str(), r.time, r.mill_angle);
+    return loaded;
+  }();
   const auto dir = std::filesystem::path(a.out).parent_path();
   if (!dir.empty() && !std::filesystem::is_directory(dir))
     throw InputError("--out " + a.out + ": directory " + dir.string() + " does not exist");
@@ -38,7 +49,10 @@ int run(const RunArgs& a) {
   try {
     s = initial_state(m);
   } catch (const InputError& e) {
-    throw InputError(a.scene + ": " + e.what());
+    // A start file's errors begin with that file; the others name a scene key.
+    const std::string msg = e.what();
+    const bool own_file = !m.start.empty() && msg.rfind(m.start.source + ":", 0) == 0;
+    throw InputError(own_file ? msg : a.scene + ": " + msg);
   }
   Workspace ws(m);
   io::RunWriter writer(a.out, m);
@@ -97,6 +111,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--duration", args->duration, "Simulated time after settling [s] (simulation.duration)");
   cmd->add_option("--seed", args->seed, "Random seed (simulation.seed)");
   cmd->add_option("--set", args->sets, "Override any scene key: --set contact.alpha=0.5 (repeatable)");
+  cmd->add_option("--restart", args->restart,
+                  "Start every body from this run file's last output sample (docs/scene-format.md, Starting from a file)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress output");
   cmd->callback([args] {
     const int rc = run(*args);

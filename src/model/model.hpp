@@ -14,6 +14,7 @@
 #include "model/instrument_spec.hpp"
 #include "model/interaction.hpp"
 #include "model/mesh_part.hpp"
+#include "model/start_state.hpp"
 
 namespace millsim {
 
@@ -54,6 +55,7 @@ struct MillModel {
   double mill_length = 0;          // m, along z from 0
   DriveModel drive;
   PlacementModel placement;
+  StartState start;                // bodies started from a file; empty: all placed
 
   double dt = 0;                   // s
   double contact_time = 0;         // s, t_c of the stiffest pair

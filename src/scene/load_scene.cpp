@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "geometry/mesh_loader.hpp"
 #include "model/compile_model.hpp"
+#include "scene/start_file.hpp"
 #include "scene/table_reader.hpp"
 
 namespace millsim {
@@ -234,6 +235,15 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
     m.placement.random = placement == "random";
     m.bodies.assign(count, b);
     m.charge_count = count;
+    if (charge.has("start_file")) {
+      const std::filesystem::path file = charge.string("start_file");
+      const std::string full = (file.is_absolute() ? file : base / file).string();
+      if (!std::filesystem::is_regular_file(full)) charge.fail("start_file", "cannot open " + full);
+      m.start = read_charge_start(full, m, b, count);
+      if (m.start.csv) m.start.overlap_max = charge.in_range("start_overlap_max", 0.0, 1.0, 0.05);
+      else if (charge.has("start_overlap_max"))
+        charge.fail("start_overlap_max", "applies to CSV start files; a run file's overlaps are its run's contacts");
+    }
   }
   for (const TableReader& t : top.tables("instrumented")) {
     BodyModel b = read_body(t, mats);
