@@ -8,6 +8,7 @@
 #include "dynamics/energy.hpp"
 #include "dynamics/initial_state.hpp"
 #include "io/run_writer.hpp"
+#include "io/xdmf_writer.hpp"
 #include "progress.hpp"
 #include "scene/load_scene.hpp"
 #include "scene/start_file.hpp"
@@ -70,6 +71,13 @@ int run(const RunArgs& a) {
     return 130;
   }
   writer.finish(m, s, r);
+  const std::string xmf = io::default_xdmf_path(a.out);
+  try {
+    // Capped so a long run's .xmf stays small; export-xdmf --every 1 writes every sample.
+    io::write_xdmf(a.out, xmf, io::xdmf_every_for(a.out, 2000));
+  } catch (const std::exception& e) {
+    throw InputError(std::string(e.what()) + " (the run file " + a.out + " is complete)");
+  }
 
   const EnergyLedger& e = s.energy;
   const double ek = kinetic_translational(m, s) + kinetic_rotational(m, s);

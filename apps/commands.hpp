@@ -9,6 +9,7 @@ void add_mill_mesh_command(CLI::App& app);
 void add_measure_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_export_lab_command(CLI::App& app);
+void add_export_xdmf_command(CLI::App& app);
 void add_track_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_track_validate_command(CLI::App& app);

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   millsim::apps::add_measure_command(app);
   millsim::apps::add_compare_command(app);
   millsim::apps::add_export_lab_command(app);
+  millsim::apps::add_export_xdmf_command(app);
   millsim::apps::add_track_command(app);
   millsim::apps::add_render_command(app);
   millsim::apps::add_track_validate_command(app);
