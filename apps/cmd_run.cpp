@@ -90,12 +90,19 @@ int run(const RunArgs& a) {
   std::printf("  time step       %.4g s (t_c = %.4g s, t_c/dt = %.1f)\n", m.dt, m.contact_time, m.contact_time / m.dt);
   std::printf("  steps           %lld (settling %.3g s, driven %.3g s at %.4g rad/s)\n",
               static_cast<long long>(s.step), m.settle_time, m.duration, m.drive.omega);
-  if (m.duration > 0)
-    std::printf("  mean power      %.4g W (%.4g W/kg of charge)\n", e.work_in / m.duration,
-                e.work_in / m.duration / charge_mass);
+  if (r.measured && m.duration > m.measure_from) {
+    const double w = m.duration - m.measure_from, p = (e.work_in - r.work_in_at_measure) / w;
+    std::printf("  mean power      %.4g W (%.4g W/kg of charge) over the window %.3g..%.3g s (%.3g revolutions)\n", p,
+                p / charge_mass, m.measure_from, m.duration, w * m.drive.omega / (2 * M_PI));
+  } else if (m.duration > 0) {
+    std::printf("  mean power      none: the run ends at %.3g s, before its measurement window opens at %.3g s"
+                " (measure.from); %.4g W over the whole driven phase, spin-up included\n",
+                m.duration, m.measure_from, e.work_in / m.duration);
+  }
   std::printf("  energy at end   kinetic %.4g J, potential %.4g J, elastic %.4g J\n", ek, ep, e.elastic());
-  std::printf("  dissipated      %.4g J (normal %.4g, tangential %.4g, rolling %.4g)\n", e.dissipated(), e.diss_n,
-              e.diss_t, e.diss_r);
+  std::printf("  books           %.4g J dissipated (normal %.4g, tangential %.4g, rolling %.4g), torque model %.4g J,"
+              " integrator %.4g J (%.2g of the work)\n", e.dissipated(), e.diss_n, e.diss_t, e.diss_r, e.diss_torque,
+              e.integrator(), e.work_in > 0 ? e.integrator() / e.work_in : 0.0);
   std::printf("  wall time       %.2f s, %.3g particle-steps/s, sim/wall %.3g\n", r.wall,
               r.wall > 0 ? static_cast<double>(r.steps) * m.body_count() / r.wall : 0.0,
               r.wall > 0 ? (m.settle_time + m.duration) / r.wall : 0.0);
@@ -103,7 +110,7 @@ int run(const RunArgs& a) {
     std::printf("  driven phase    %.2f s wall for %lld steps, %.3g particle-steps/s\n", r.driven_wall,
                 static_cast<long long>(r.driven_steps), static_cast<double>(r.driven_steps) * m.body_count() / r.driven_wall);
   const double err = balance_error(m, s);
-  std::printf("  energy balance  work_in - (dE + dissipated) = %.4g J (%.3g %% of work_in)\n", err,
+  std::printf("  energy balance  work_in - (dE + books + integrator) = %.4g J (%.3g %% of work_in)\n", err,
               e.work_in != 0 ? 100 * err / e.work_in : 0.0);
   return 0;
 }

@@ -15,7 +15,7 @@ namespace {
 struct Containment final : RunObserver {
   double worst_radial = -1e9, worst_axial = -1e9;  // m, > 0 means outside
   int samples = 0;
-  void on_output(const MillModel& m, const MillState& s, double) override {
+  void on_output(const MillModel& m, const MillState& s, const IntervalMeans&) override {
     ++samples;
     for (int i = 0; i < m.body_count(); ++i) {
       const double r = m.bodies[i].radius;

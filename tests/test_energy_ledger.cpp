@@ -24,7 +24,7 @@ struct LedgerTrace final : RunObserver {
     double t, work_in, balance, diss_n, diss_t, diss_r, diss_torque, integrator;
   };
   std::vector<Row> rows;
-  void on_output(const MillModel& m, const MillState& s, double) override {
+  void on_output(const MillModel& m, const MillState& s, const IntervalMeans&) override {
     const EnergyLedger& e = s.energy;
     rows.push_back({s.time, e.work_in, balance_error(m, s), e.diss_n, e.diss_t, e.diss_r, e.diss_torque,
                     e.integrator()});
@@ -181,7 +181,7 @@ LedgerTrace bounce(const std::string& normal, double& scale) {
   const int steps = static_cast<int>(2.0 / m.dt);
   for (int k = 0; k < steps; ++k) {
     step(m, s, ws);
-    if (k % 20 == 0) tr.on_output(m, s, 0);
+    if (k % 20 == 0) tr.on_output(m, s, IntervalMeans{});
   }
   return tr;
 }

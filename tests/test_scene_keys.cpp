@@ -3,7 +3,10 @@
 // set by their materials, by name of a part, or all at once.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include "core/error.hpp"
+#include "test_io.hpp"
 #include "scene/load_scene.hpp"
 
 namespace millsim::test {
@@ -68,6 +71,49 @@ TEST(SceneKeys, InteractionsBySelectorMaterialPairOrAll) {
   // An error inside a selected element names the --set that put it there.
   const std::string r = error_of({"interactions[pvc,steel].friction=-1"});
   EXPECT_EQ(r.rfind("--set interactions.1.friction:", 0), 0u) << r;
+}
+
+}  // namespace
+}  // namespace millsim::test
+
+namespace millsim::test {
+namespace {
+
+TEST(MeasureWindow, FromOrAfterRevolutionsWithTheRampCounted) {
+  const MillModel d = load_scene(lab2d);
+  EXPECT_DOUBLE_EQ(d.measure_from, d.drive.ramp_time + 2.0);  // the default: spin-up + 2 s
+  EXPECT_DOUBLE_EQ(load_scene(lab2d, {"measure.from=7.5"}).measure_from, 7.5);
+  // lab-2d: 1 s linear ramp to omega, which turns the mill omega/(4 pi) revolutions.
+  const double w = d.drive.omega, ramp_rev = w / (4 * M_PI);
+  const MillModel r = load_scene(lab2d, {"measure.after_revolutions=3"});
+  EXPECT_NEAR(r.measure_from, 1.0 + (3 - ramp_rev) * 2 * M_PI / w, 1e-12);
+  EXPECT_NEAR(d.drive.angle_at(r.measure_from), 3 * 2 * M_PI, 1e-9) << "the drive's own angle law agrees";
+  const std::string e = error_of({"measure.from=1", "measure.after_revolutions=2"});
+  EXPECT_EQ(e.rfind("--set measure.after_revolutions: give either from or after_revolutions", 0), 0u) << e;
+}
+
+}  // namespace
+}  // namespace millsim::test
+
+namespace millsim::test {
+namespace {
+
+TEST(MeasureWindow, RunPrintsTheWindowsPowerAndMeasureWarnsOnAShortOne) {
+  TempDir d;
+  const std::string scene = std::string(MILLSIM_SOURCE_DIR) + "/scenes/lab-2d.toml";
+  const std::string run = std::string(MILLSIM_BINARY) + " run " + scene +
+                          " --duration 3.5 --set simulation.settle_time=0.3 --set measure.from=2.5 --quiet --out " +
+                          d / "a.h5" + " > " + d / "run.txt";
+  ASSERT_EQ(std::system(run.c_str()), 0);
+  const std::string out = read_text(d / "run.txt");
+  EXPECT_NE(out.find("over the window 2.5..3.5 s (0.217 revolutions)"), std::string::npos) << out;
+  const std::string measure = std::string(MILLSIM_BINARY) + " measure " + d / "a.h5" + " --json " + d / "m.json" +
+                              " > /dev/null 2> " + d / "err.txt";
+  ASSERT_EQ(std::system(measure.c_str()), 0);
+  const std::string err = read_text(d / "err.txt");
+  EXPECT_NE(err.find("warning: "), std::string::npos) << err;
+  // The 30 Hz camera track is what measure reads: 30 samples over the last 0.97 s.
+  EXPECT_NE(err.find("the window 2.5..3.47 s holds 30 samples and 0.211 revolutions"), std::string::npos) << err;
 }
 
 }  // namespace

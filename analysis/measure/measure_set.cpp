@@ -1,5 +1,7 @@
 #include "measure/measure_set.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -13,6 +15,29 @@
 
 namespace millsim::measure {
 namespace fs = std::filesystem;
+
+namespace {
+
+// Intervals from a window of a few revolutions describe the window, not the mill:
+// say so on stderr, with the numbers (docs/measurands.md, How long a run must be).
+constexpr double kMinRevolutions = 20, kMinSamples = 1000;
+
+void warn_short_window(const std::string& file, nlohmann::json& meta, double omega, std::size_t samples) {
+  const double a = meta["window_s"][0].get<double>(), b = meta["window_s"][1].get<double>();
+  const double revs = omega > 0 ? (b - a) * omega / (2 * M_PI) : -1;
+  meta["window_samples"] = samples;
+  if (revs >= 0) meta["window_revolutions"] = revs;
+  if ((revs >= 0 && revs < kMinRevolutions) || samples < kMinSamples) {
+    std::fprintf(stderr,
+                 "warning: %s: the window %.3g..%.3g s holds %zu samples%s; its intervals are not the mill's "
+                 "(want >= %.0f revolutions and >= %.0f samples; docs/measurands.md)\n",
+                 file.c_str(), a, b, samples,
+                 revs >= 0 ? (" and " + std::to_string(revs).substr(0, 5) + " revolutions").c_str() : "",
+                 kMinRevolutions, kMinSamples);
+  }
+}
+
+}  // namespace
 
 MeasureSet load_measure_set(const std::string& spec, const LoadOptions& opt) {
   MeasureSet set;
@@ -40,6 +65,7 @@ MeasureSet load_measure_set(const std::string& spec, const LoadOptions& opt) {
     return set;
   }
   MeasureOptions mo;
+  double omega = 0;  // rad/s, the run's steady speed (0 for lab data: none is recorded)
   mo.to = opt.to;
   mo.y0_lowest_shell = opt.y0_lowest_shell;
   nlohmann::json meta;
@@ -50,7 +76,15 @@ MeasureSet load_measure_set(const std::string& spec, const LoadOptions& opt) {
   } else {
     set.series = read_run(file, opt.body);
     io::H5Reader f(file);
-    mo.from = opt.from.value_or(f.attr_double("/mill", "ramp_time") + 2.0);
+    // The scene's measurement window (measure.from), or the spin-up and 2 s for older files.
+    double from = 0;
+    try {
+      from = f.attr_double("/", "measure_from");
+    } catch (const std::exception&) {
+      from = f.attr_double("/mill", "ramp_time") + 2.0;
+    }
+    mo.from = opt.from.value_or(from);
+    omega = f.attr_double("/mill", "omega_steady");
     meta["kind"] = "run";
     meta["seed"] = f.attr_int("/", "seed");
   }
@@ -59,6 +93,7 @@ MeasureSet load_measure_set(const std::string& spec, const LoadOptions& opt) {
   meta["window_s"] = {mo.from, std::min(mo.to, set.series->track.t.empty() ? 0.0 : set.series->track.t.back())};
   meta["E_p_reference"] = mo.y0_lowest_shell ? "lowest point of the shell (y0 = -R)" : "mill axis (y0 = 0)";
   set.measurands = compute_measurands(*set.series, mo);
+  warn_short_window(file, meta, omega, set.measurands.empty() ? 0 : set.measurands[0].x.size());
   std::vector<Summary> sums;
   for (const auto& m : set.measurands) {
     sums.push_back(summarize(m, opt.seed));

@@ -60,7 +60,8 @@ struct RunWriter::Impl final : InstrumentSink {
   std::int64_t outputs = 0;        // output samples written so far
   Series *time, *charge_time = nullptr, *pos = nullptr, *quat = nullptr, *vel = nullptr, *omega = nullptr;
   Series *mill_angle, *mill_omega, *mill_torque, *mill_torque_now, *contacts;
-  Series *ek, *ekt, *ekr, *ep, *eel, *win, *dis, *dis_n, *dis_t, *dis_r;
+  Series *ek, *ekt, *ekr, *ep, *eel, *win, *dis, *dis_n, *dis_t, *dis_r, *dis_torque, *integrator;
+  std::vector<Series*> part_torque, part_force;  // per mill part, in /mill/parts order
   struct Probe {
     int body;
     Series *time, *pos, *quat, *vel, *omega, *omega_body;
@@ -112,6 +113,7 @@ struct RunWriter::Impl final : InstrumentSink {
     file.set_attr("/", "dt", m.dt);
     file.set_attr("/", "contact_time", m.contact_time);
     file.set_attr("/", "settle_time", m.settle_time);
+    file.set_attr("/", "measure_from", m.measure_from);
     file.set_attr("/", "output_rate", 1.0 / (output_stride(m) * m.dt));
     file.set_attr("/", "instrumented_rate", 1.0 / (instrumented_stride(m) * m.dt));
     const bool full = m.output.charge == ChargeOutput::Full;
@@ -138,6 +140,10 @@ struct RunWriter::Impl final : InstrumentSink {
     mill_omega = &file.series("/mill/omega", {});
     mill_torque = &file.series("/mill/torque", {});
     mill_torque_now = &file.series("/mill/torque_instant", {});
+    for (const auto& p : m.parts) {
+      part_torque.push_back(&file.series("/mill/part_loads/" + p.name + "/torque", {}));
+      part_force.push_back(&file.series("/mill/part_loads/" + p.name + "/force", {3}));
+    }
     contacts = &file.series("/contacts/count", {});
     ek = &file.series("/energy/kinetic", {});
     ekt = &file.series("/energy/kinetic_translational", {});
@@ -149,6 +155,8 @@ struct RunWriter::Impl final : InstrumentSink {
     dis_n = &file.series("/energy/dissipated_normal", {});
     dis_t = &file.series("/energy/dissipated_tangential", {});
     dis_r = &file.series("/energy/dissipated_rolling", {});
+    dis_torque = &file.series("/energy/dissipated_torque_model", {});
+    integrator = &file.series("/energy/integrator", {});
     for (const InstrumentSpec& spec : m.instruments) {
       const std::string g = "/instruments/" + m.bodies[spec.body].name;
       file.set_attr(g, "body_index", static_cast<std::int64_t>(spec.body));
@@ -241,12 +249,16 @@ RunWriter::~RunWriter() {
   if (!done_) abandon();
 }
 
-void RunWriter::on_output(const MillModel& m, const MillState& s, double torque_mean) {
+void RunWriter::on_output(const MillModel& m, const MillState& s, const IntervalMeans& means) {
   Impl& f = *impl_;
   put(f.time, s.time);
   put(f.mill_angle, s.mill_angle);
   put(f.mill_omega, s.mill_omega);
-  put(f.mill_torque, torque_mean);
+  put(f.mill_torque, means.torque);
+  for (std::size_t p = 0; p < f.part_torque.size(); ++p) {
+    put(f.part_torque[p], means.part_torque[p]);
+    f.part_force[p]->append(means.part_force[p].data());
+  }
   put(f.mill_torque_now, s.mill_torque);
   put(f.contacts, static_cast<double>(s.contacts.size()));
   const double kt = kinetic_translational(m, s), kr = kinetic_rotational(m, s);
@@ -260,6 +272,8 @@ void RunWriter::on_output(const MillModel& m, const MillState& s, double torque_
   put(f.dis_n, s.energy.diss_n);
   put(f.dis_t, s.energy.diss_t);
   put(f.dis_r, s.energy.diss_r);
+  put(f.dis_torque, s.energy.diss_torque);
+  put(f.integrator, s.energy.integrator());
   const bool charge_sample = f.charge_stride > 0 && f.outputs % f.charge_stride == 0;
   ++f.outputs;
   if (!charge_sample) return;

@@ -15,7 +15,7 @@ class RunWriter final : public RunObserver {
   RunWriter(const std::string& final_path, const MillModel& m);
   ~RunWriter() override;  // removes the temporary file unless finish() ran
 
-  void on_output(const MillModel& m, const MillState& s, double torque_mean) override;
+  void on_output(const MillModel& m, const MillState& s, const IntervalMeans& means) override;
   void on_instrumented(const MillModel& m, const MillState& s) override;
   void on_step(const MillModel& m, const MillState& s, const Workspace& ws, std::int64_t step_index) override;
   // Adds the run's summary attributes, closes and renames to the final path.

@@ -61,6 +61,7 @@ struct MillModel {
   double contact_time = 0;         // s, t_c of the stiffest pair
   double duration = 0;             // s, simulated after settling
   double settle_time = 0;          // s, mill at rest before the drive starts
+  double measure_from = 0;         // s, start of the measurement window (spin-up left out)
   OutputModel output;
   std::uint64_t seed = 1;
   int threads = 1;

@@ -102,6 +102,32 @@ void to_mill_frame(TriangleMesh& mesh, const std::string& axis, const Vec3& offs
   for (auto& v : mesh.vertices) v = R * (v - offset * scale);
 }
 
+// "read by the rolling models 'constant', 'cdt' only, but contact.rolling = "none"".
+std::string not_read_by(const std::string& selected, const std::string& kind, const std::string& key) {
+  std::string who;
+  for (const auto& n : model_names<RollingModel>()) {
+    const auto keys = pair_keys<RollingModel>(n);
+    if (kind == "rolling" && std::find(keys.begin(), keys.end(), key) != keys.end())
+      who += (who.empty() ? "'" : ", '") + n + "'";
+  }
+  return "read by the " + kind + " model" + (who.find(',') != std::string::npos ? "s " : " ") + who +
+         " only, but contact." + kind + " = \"" + selected + "\"";
+}
+
+// A contact.<key> that only a model the scene did not select reads is an error
+// naming the key and the models, not a number that silently does nothing.
+void reject_unread_model_keys(const TableReader& contact, const ContactLawNames& names) {
+  const auto used = contact_param_keys(names);
+  for (const auto& key : contact_param_keys()) {
+    if (!contact.has(key) || std::find(used.begin(), used.end(), key) != used.end()) continue;
+    std::string who;
+    for (const auto& r : contact_key_readers(key)) who += (who.empty() ? "" : ", ") + r;
+    contact.fail(key, "read by the " + who + " only, which the scene does not select (contact.normal = \"" +
+                          names.normal + "\", tangential = \"" + names.tangential + "\", torque = \"" + names.torque +
+                          "\", rolling = \"" + names.rolling + "\")");
+  }
+}
+
 MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::path& base) {
   MillModel m;
   Materials mats;
@@ -189,6 +215,21 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   m.drive.ramp_time = drive.number("ramp_time", 1.0);
   if (m.drive.ramp_time < 0) drive.fail("ramp_time", "must be >= 0");
 
+  // The measurement window: what the run's summary and `measure` average over.
+  const TableReader measure = top.table("measure");
+  if (measure.has("from") && measure.has("after_revolutions"))
+    measure.fail("after_revolutions", "give either from or after_revolutions, not both");
+  if (measure.has("after_revolutions")) {
+    const double n = measure.in_range("after_revolutions", 0.0, 1e6);
+    if (!(m.drive.omega > 0)) measure.fail("after_revolutions", "needs a turning mill (drive.omega > 0)");
+    // The ramp turns the mill through half the revolutions a steady drive would.
+    const double ramp_rev = 0.5 * m.drive.omega * m.drive.ramp_time / (2 * M_PI);
+    m.measure_from = n <= ramp_rev ? m.drive.ramp_time * std::sqrt(n / std::max(ramp_rev, 1e-300))
+                                   : m.drive.ramp_time + (n - ramp_rev) * 2 * M_PI / m.drive.omega;
+  } else {
+    m.measure_from = measure.in_range("from", 0.0, 1e9, m.drive.ramp_time + 2.0);
+  }
+
   const TableReader contact = top.table("contact");
   ContactLawNames names;
   names.normal = contact.string("normal", names.normal);
@@ -200,17 +241,13 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   const ParamFn param = [&contact](const std::string& key, double fallback) { return contact.number(key, fallback); };
   try {
     m.law = std::make_shared<ContactLaw>(names, param);
-    // Every registered model reads (and so checks and resolves) its parameters,
-    // so that a sweep can set contact.alpha while the scene still says "standard".
-    for (const auto& n : model_names<NormalModel>()) make_model<NormalModel>(n, param);
-    for (const auto& n : model_names<TangentialModel>()) make_model<TangentialModel>(n, param);
-    for (const auto& n : model_names<TorqueModel>()) make_model<TorqueModel>(n, param);
-    for (const auto& n : model_names<RollingModel>()) make_model<RollingModel>(n, param);
   } catch (const InputError& e) {
     const std::string msg = e.what();
     const auto colon = msg.find(':');
     ctx.fail(msg.substr(0, colon), msg.substr(colon + 2));
   }
+  reject_unread_model_keys(contact, names);
+  const std::vector<std::string> roll_keys = pair_keys<RollingModel>(names.rolling);
 
   const TableReader charge = top.table("charge");
   if (charge.has("shape") || charge.has("count") || charge.has("fill_fraction")) {
@@ -271,10 +308,18 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
     p.zeta_n = t.in_range("damping_n", 0.0, 0.99);
     p.zeta_t = t.in_range("damping_t", 0.0, 0.99, p.zeta_n);
     p.mu = t.in_range("friction", 0.0, 10.0);
-    p.mu_r = t.in_range("rolling_friction", 0.0, 1.0, 0.0);
-    p.k_r = t.number("rolling_stiffness", 0.0);
-    if (p.k_r < 0) t.fail("rolling_stiffness", "must be >= 0 (0: 2.25 kn mu_r^2 R_eff^2)");
-    p.zeta_r = t.in_range("rolling_damping", 0.0, 0.99, 0.3);
+    // Only the keys the selected rolling model reads; any other is refused by name.
+    auto reads = [&](const char* key) {
+      if (std::find(roll_keys.begin(), roll_keys.end(), key) != roll_keys.end()) return true;
+      if (t.has(key)) t.fail(key, not_read_by(names.rolling, "rolling", key));
+      return false;
+    };
+    if (reads("rolling_friction")) p.mu_r = t.in_range("rolling_friction", 0.0, 1.0, 0.0);
+    if (reads("rolling_stiffness")) {
+      p.k_r = t.number("rolling_stiffness", 0.0);
+      if (p.k_r < 0) t.fail("rolling_stiffness", "must be >= 0 (0: 2.25 kn mu_r^2 R_eff^2)");
+    }
+    if (reads("rolling_damping")) p.zeta_r = t.in_range("rolling_damping", 0.0, 0.99, 0.3);
     int ia = -1, ib = -1;
     for (std::size_t k = 0; k < nm; ++k) {
       if (m.materials[k] == pair[0]) ia = static_cast<int>(k);

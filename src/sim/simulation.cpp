@@ -25,8 +25,34 @@ RunResult run_simulation(const MillModel& m, MillState& s, Workspace& ws, RunObs
   const std::int64_t end = settle_steps + drive_steps;
   RunResult r;
   r.workspace = &ws;
-  double torque_sum = 0;
-  std::int64_t torque_n = 0;
+  IntervalMeans sum;
+  std::int64_t sum_n = 0;
+  const std::size_t parts = m.parts.size();
+  auto clear_sum = [&] {
+    sum.torque = 0;
+    sum.part_torque.assign(parts, 0.0);
+    sum.part_force.assign(parts, Vec3::Zero());
+    sum_n = 0;
+  };
+  clear_sum();
+  auto add_step = [&] {
+    sum.torque += s.mill_torque;
+    for (std::size_t p = 0; p < parts; ++p) {
+      sum.part_torque[p] -= ws.parts[p].moment.z();
+      sum.part_force[p] += ws.parts[p].force;
+    }
+    ++sum_n;
+  };
+  auto means = [&] {
+    IntervalMeans mean = sum;
+    const double inv = 1.0 / std::max<std::int64_t>(sum_n, 1);
+    mean.torque *= inv;
+    for (std::size_t p = 0; p < parts; ++p) {
+      mean.part_torque[p] *= inv;
+      mean.part_force[p] *= inv;
+    }
+    return mean;
+  };
 
   auto drive_t0 = t0;
   auto at_drive_start = [&] {
@@ -39,7 +65,10 @@ RunResult run_simulation(const MillModel& m, MillState& s, Workspace& ws, RunObs
     e.elastic0 = e.elastic();
     if (obs) {
       obs->on_step(m, s, ws, 0);
-      obs->on_output(m, s, s.mill_torque);
+      clear_sum();
+      add_step();  // the drive start's sample is the step itself
+      obs->on_output(m, s, means());
+      clear_sum();
       if (m.charge_count < m.body_count()) obs->on_instrumented(m, s);
     }
   };
@@ -70,13 +99,15 @@ RunResult run_simulation(const MillModel& m, MillState& s, Workspace& ws, RunObs
     }
     if (k < 0) continue;
     ++r.driven_steps;
-    torque_sum += s.mill_torque;
-    ++torque_n;
+    add_step();
+    if (!r.measured && s.time >= m.measure_from - 0.5 * m.dt) {
+      r.measured = true;
+      r.work_in_at_measure = s.energy.work_in;
+    }
     if (obs) obs->on_step(m, s, ws, k);
     if (obs && k % stride == 0) {
-      obs->on_output(m, s, torque_sum / torque_n);
-      torque_sum = 0;
-      torque_n = 0;
+      obs->on_output(m, s, means());
+      clear_sum();
     }
     if (obs && k % istride == 0 && m.charge_count < m.body_count()) obs->on_instrumented(m, s);
   }

@@ -4,17 +4,25 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <vector>
 
 #include "dynamics/workspace.hpp"
 
 namespace millsim {
 
+// Means over the steps since the last output sample (the drive torque and what the
+// charge puts on each mill part), so that they hold every impact, not one step's.
+struct IntervalMeans {
+  double torque = 0;                // N m, drive torque
+  std::vector<double> part_torque;  // N m, the motor's share for each part: -(moment on it about z)
+  std::vector<Vec3> part_force;     // N, force of the charge on each part
+};
+
 class RunObserver {
  public:
   virtual ~RunObserver() = default;
-  // Charge, mill and energy at the output rate; `torque_mean` is the drive
-  // torque averaged over the steps since the last call (N m).
-  virtual void on_output(const MillModel& m, const MillState& s, double torque_mean) = 0;
+  // Charge, mill and energy at the output rate, with the interval's means.
+  virtual void on_output(const MillModel& m, const MillState& s, const IntervalMeans& means) = 0;
   // Instrumented bodies at their own (higher) rate.
   virtual void on_instrumented(const MillModel& m, const MillState& s) = 0;
   // Every step from the drive start (step_index 0) on: virtual instruments sample here.
@@ -35,6 +43,8 @@ struct RunResult {
   std::int64_t driven_steps = 0;
   double driven_wall = 0;   // s
   bool interrupted = false;
+  double work_in_at_measure = 0;  // J, the drive's work when the measurement window opened
+  bool measured = false;          // the run reached the window
   Workspace* workspace = nullptr;
 };
 
