@@ -1,7 +1,7 @@
 #pragma once
 // One side of a comparison, whatever it came from: a run file, a lab folder, a
 // `millsim measure` JSON, or a published table given as FILE.json#section
-// (shared/reference/thesis-data.json#in_situ_2d).
+// (data/thesis/thesis-data.json#in_situ_2d).
 #include <map>
 #include <optional>
 #include <string>

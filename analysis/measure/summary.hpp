@@ -25,7 +25,7 @@ struct Summary {
 Summary summarize(const Samples& s, std::uint64_t seed);
 
 // The JSON of `millsim measure`: sections E_p, E_k, E_r, p_W_per_kg shaped like
-// shared/reference/thesis-data.json (mean, mean_ci95, sd, sd_ci95), plus
+// data/thesis/thesis-data.json (mean, mean_ci95, sd, sd_ci95), plus
 // skewness, kurtosis and the correlation-aware intervals under their own keys,
 // and rates_W for the dE/dt.
 nlohmann::json to_json(const std::vector<Summary>& sums, const nlohmann::json& meta);

@@ -1,6 +1,6 @@
 // Analytic backend for spheres and cylinders. Body pairs come from a uniform
 // cell list (the standard DEM neighbour search, O(N), where Bullet's dynamic tree
-// grows faster than N at 20,000 balls: shared/notes/bullet-at-dem-scale.md).
+// grows faster than N at 20,000 balls: docs/notes/bullet-at-dem-scale.md).
 // Body-mesh pairs use Bullet's BVH of each part, queried in the mill frame, then
 // a closed-form test against each candidate triangle (cylinder_contact.hpp for
 // cylinders). Closed forms give a cylinder's line contact its two ends exactly,
