@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "commands.hpp"
+#include "output_path.hpp"
 #include "core/error.hpp"
 #include "measure/json_file.hpp"
 #include "measure/measure_set.hpp"
@@ -85,6 +86,9 @@ nlohmann::json compare_pair(const measure::MeasureSet& A, const measure::Measure
 
 int compare_main(CompareArgs& a) {
   if (a.inputs.size() < 2) throw InputError("compare: needs two inputs (A B) or a reference and runs");
+  std::vector<std::string> files;  // FILE#section names FILE
+  for (const auto& in : a.inputs) files.push_back(in.substr(0, in.find('#')));
+  if (!a.json.empty()) check_output_path("--json", a.json, files);
   std::vector<measure::MeasureSet> sets;
   for (const auto& in : a.inputs) sets.push_back(measure::load_measure_set(in, a.opt));
   nlohmann::json result;

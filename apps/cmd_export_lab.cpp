@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "output_path.hpp"
 #include "lab/lab_export.hpp"
 #include "measure/run_reader.hpp"
 
@@ -18,6 +19,7 @@ void add_export_lab_command(CLI::App& app) {
   cmd->add_option("--out", a->out, "Folder to write (replaced when complete)")->required();
   cmd->add_option("--body", a->body, "Instrumented body (default: the first)");
   cmd->callback([a] {
+    check_output_path("--out", a->out, {a->run}, OutputKind::Folder);
     const measure::BodySeries b = measure::read_run(a->run, a->body);
     lab::export_lab(b, a->out);
     std::printf("millsim export-lab: %s (%s) -> %s: %zu gyro, %zu camera samples\n", a->run.c_str(), b.body.c_str(),

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "output_path.hpp"
 #include "io/xdmf_writer.hpp"
 
 namespace millsim::apps {
@@ -20,6 +21,7 @@ void add_export_xdmf_command(CLI::App& app) {
   cmd->add_option("--every", a->every, "One frame per K charge samples (default 1: all)")->check(CLI::PositiveNumber);
   cmd->callback([a] {
     const std::string out = a->out.empty() ? io::default_xdmf_path(a->run) : a->out;
+    check_output_path("--out", out, {a->run});
     io::write_xdmf(a->run, out, a->every);
     std::printf("millsim export-xdmf: %s -> %s\n", a->run.c_str(), out.c_str());
   });

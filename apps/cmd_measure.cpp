@@ -1,9 +1,13 @@
 // millsim measure RUN.h5|LABDIR [--body NAME] [--json OUT] [--plots DIR]
+#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 
 #include "commands.hpp"
+#include "core/error.hpp"
+#include "output_path.hpp"
 #include "measure/measure_set.hpp"
 #include "measure/charge_motion.hpp"
 #include "measure/json_file.hpp"
@@ -18,7 +22,7 @@ namespace {
 struct MeasureArgs {
   std::string input, json, plots;
   measure::LoadOptions opt;
-  double from = -1;
+  std::optional<double> from;
   std::string y0 = "shell";
 };
 
@@ -41,8 +45,19 @@ void print_table(const nlohmann::json& j) {
 }
 
 int measure_main(MeasureArgs& a) {
-  if (a.from >= 0) a.opt.from = a.from;
+  // A NaN window bound compares false with every time and would silently select nothing or everything.
+  auto number = [](const char* option, double v) {
+    if (std::isnan(v)) throw InputError(std::string(option) + " nan: must be a number");
+  };
+  if (a.from) {
+    number("--from", *a.from);
+    if (!std::isfinite(*a.from)) throw InputError("--from " + std::to_string(*a.from) + ": must be finite");
+    a.opt.from = *a.from;
+  }
+  number("--to", a.opt.to);
+  if (a.y0 != "shell" && a.y0 != "axis") throw InputError("--y0 " + a.y0 + ": must be 'shell' or 'axis'");
   a.opt.y0_lowest_shell = a.y0 != "axis";
+  if (!a.json.empty()) check_output_path("--json", a.json, {a.input});
   const measure::MeasureSet set = measure::load_measure_set(a.input, a.opt);
   print_table(set.summary);
   if (!a.json.empty()) measure::write_json(a.json, set.summary);

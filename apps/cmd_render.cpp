@@ -3,7 +3,9 @@
 // camera sees it (OSMesa, docs/rendering.md), at the camera rate, into an H.264 video and/or a
 // PNG folder, with the markers' ground truth, the camera intrinsics and a tracker calibration
 // beside it.
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +15,7 @@
 
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "output_path.hpp"
 #include "progress.hpp"
 #include "render/atomic_file.hpp"
 #include "render/camera_rig.hpp"
@@ -23,6 +26,9 @@ namespace fs = std::filesystem;
 
 namespace millsim::apps {
 namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_render_signal(int) { g_stop.store(true); }
 
 // Sidecar names: DIR/ground_truth.csv for a folder, clip.truth.csv beside clip.mp4.
 std::string sidecar(const std::string& video, const std::string& frames, const std::string& folder_name,
@@ -59,6 +65,10 @@ void add_render_command(CLI::App& app) {
   cmd->callback([a, cmd] {
     using namespace render;
     if (a->out.empty() && a->frames.empty()) throw InputError("render: give --out VIDEO and/or --frames DIR");
+    if (cmd->count("--out")) check_output_path("--out", a->out, {a->run});
+    if (cmd->count("--frames")) check_output_path("--frames", a->frames, {a->run}, OutputKind::Folder);
+    // Stop between frames so the video's and the folder's .part files are removed, as run does.
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) std::signal(sig, on_render_signal);
     const RunData run = read_run(a->run);
     // The run's [camera], then what the command line gives.
     RigOptions o = rig_options(run);
@@ -95,6 +105,13 @@ void add_render_command(CLI::App& app) {
     double render_s = 0;
     char line[256];
     for (std::size_t i = 0; i < n; ++i) {
+      if (g_stop.load()) {
+        video.reset();  // without close() the writer removes its .part file
+        if (!part_dir.empty()) fs::remove_all(part_dir);
+        progress.done();
+        std::fprintf(stderr, "millsim render: interrupted at frame %zu of %zu; no output written\n", i, n);
+        throw CLI::RuntimeError(130);
+      }
       const auto r0 = std::chrono::steady_clock::now();
       const RigFrame f = rig.frame(static_cast<int>(i));
       render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();

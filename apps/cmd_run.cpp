@@ -2,6 +2,9 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <tuple>
+
+#include <toml++/toml.h>
 
 #include "commands.hpp"
 #include "core/error.hpp"
@@ -9,6 +12,7 @@
 #include "dynamics/initial_state.hpp"
 #include "io/run_writer.hpp"
 #include "io/xdmf_writer.hpp"
+#include "output_path.hpp"
 #include "progress.hpp"
 #include "scene/load_scene.hpp"
 #include "scene/start_file.hpp"
@@ -21,19 +25,54 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 
 struct RunArgs {
   std::string scene, out;
-  double duration = -1;
-  std::int64_t seed = -1;
+  // Kept as typed: they go through the scene's own validation as overrides.
+  std::string duration, seed;
   std::vector<std::string> sets;
   std::string restart;
   bool quiet = false;
 };
 
-int run(const RunArgs& a) {
+// The scene's mesh files, as load_scene resolves them, so that -o cannot name one.
+std::vector<std::string> mesh_files(const MillModel& m, const std::string& scene) {
+  std::vector<std::string> files;
+  try {
+    const toml::table root = toml::parse(m.resolved_scene);
+    const auto base = std::filesystem::path(scene).parent_path();
+    if (const toml::array* parts = root["mill"]["parts"].as_array())
+      for (const auto& p : *parts)
+        if (const auto* t = p.as_table())
+          if (const auto mesh = (*t)["mesh"].value<std::string>())
+            files.push_back(std::filesystem::path(*mesh).is_absolute() ? *mesh : (base / *mesh).string());
+  } catch (const std::exception&) {
+    // load_scene already accepted this text; an unreadable copy only loses the mesh check.
+  }
+  return files;
+}
+
+// --duration and --seed are refused by the scene validation as --set would be; name them as typed.
+MillModel load_with_shorthands(const RunArgs& a) {
   std::vector<std::string> overrides = a.sets;
-  if (a.duration >= 0) overrides.push_back("simulation.duration=" + std::to_string(a.duration));
-  if (a.seed >= 0) overrides.push_back("simulation.seed=" + std::to_string(a.seed));
+  if (!a.duration.empty()) overrides.push_back("simulation.duration=" + a.duration);
+  if (!a.seed.empty()) overrides.push_back("simulation.seed=" + a.seed);
+  try {
+    return load_scene(a.scene, overrides);
+  } catch (const InputError& e) {
+    std::string msg = e.what();
+    for (const auto& [key, option, value] : {std::tuple{"simulation.duration", "--duration", a.duration},
+                                             std::tuple{"simulation.seed", "--seed", a.seed}}) {
+      const std::string from = std::string("--set ") + key + ":";
+      if (!value.empty() && msg.rfind(from, 0) == 0)
+        msg = std::string(option) + " " + value + ":" + msg.substr(from.size());
+    }
+    throw InputError(msg);
+  }
+}
+
+int run(const RunArgs& a) {
+  // Installed before any file is opened, so no signal can end the process with a temporary left.
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) std::signal(sig, on_signal);
   const MillModel m = [&] {
-    MillModel loaded = load_scene(a.scene, overrides);
+    MillModel loaded = load_with_shorthands(a);
     if (a.restart.empty()) return loaded;
     const RunStart r = restart_from(a.restart, loaded);
     // The drive is a function of time from t = 0, so the mill's pose is not carried over.
@@ -42,9 +81,9 @@ int run(const RunArgs& a) {
                    a.restart.c_str(), r.time, r.mill_angle);
     return loaded;
   }();
-  const auto dir = std::filesystem::path(a.out).parent_path();
-  if (!dir.empty() && !std::filesystem::is_directory(dir))
-    throw InputError("--out " + a.out + ": directory " + dir.string() + " does not exist");
+  std::vector<std::string> inputs = mesh_files(m, a.scene);
+  inputs.insert(inputs.end(), {a.scene, a.restart, m.start.empty() ? std::string() : m.start.source});
+  check_output_path("--out", a.out, inputs);
 
   MillState s;
   try {
@@ -57,15 +96,13 @@ int run(const RunArgs& a) {
   }
   Workspace ws(m);
   io::RunWriter writer(a.out, m);
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
   ProgressReporter bar("millsim run");
   RunControl ctl;
   ctl.stop = &g_stop;
   if (!a.quiet) ctl.progress = [&](const Progress& p) { bar.update(p); };
   const RunResult r = run_simulation(m, s, ws, &writer, ctl);
   if (!a.quiet) bar.done();
-  if (r.interrupted) {
+  if (r.interrupted || g_stop.load()) {
     writer.abandon();
     std::fprintf(stderr, "millsim run: interrupted at t = %.3f s; no output written\n", s.time);
     return 130;

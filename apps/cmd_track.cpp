@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "output_path.hpp"
 #include "core/error.hpp"
 #include "tracker/colour_tracker.hpp"
 #include "tracker/open_frame_source.hpp"
@@ -35,6 +36,8 @@ void add_track_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->callback([a] {
     using namespace tracker;
+    // The status sidecar is written beside the track, so both must spare the inputs.
+    check_output_path("--out", a->out, {a->frames, a->config, a->corrections});
     TrackerConfig cfg = a->config.empty() ? TrackerConfig{} : read_tracker_config(a->config);
     const Corrections corr = a->corrections.empty() ? Corrections{} : read_corrections(a->corrections);
     const std::unique_ptr<FrameSource> src = open_frame_source(a->frames, a->fps);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "output_path.hpp"
 #include "core/error.hpp"
 #include "io/h5file.hpp"
 #include "measure/json_file.hpp"
@@ -37,6 +38,8 @@ void add_track_validate_command(CLI::App& app) {
                 "Calibrate from the mill rim in the first frame (the lab's way) instead of the camera's pinhole");
   cmd->callback([a, cmd] {
     using namespace render;
+    if (!a->json.empty()) check_output_path("--json", a->json, {a->run, a->video});
+    if (!a->video.empty()) check_output_path("--video", a->video, {a->run, a->json});
     const RunData run = read_run(a->run);
     ValidationOptions o;
     o.rig = rig_options(run);  // the run's [camera], then the command line

@@ -140,6 +140,7 @@ RunData read_run(const std::string& file) {
     if (!h.has(p)) throw InputError(file + ": not a millsim run file (no " + std::string(p) + ")");
   if (!h.has("/bodies/position") || !h.has("/bodies/orientation"))
     throw InputError(file + ": the run has no per-body series (written with output.charge = \"none\"); rendering needs them");
+  io::require_complete_run(h, file);
   r.time = h.read("/time");
   r.mill_angle = h.read("/mill/angle");
   // output.charge_rate below output.rate: body samples fall on every charge_stride-th output sample.

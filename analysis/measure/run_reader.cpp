@@ -44,6 +44,7 @@ BodySeries read_run(const std::string& path, const std::string& body) {
   for (const auto& n : names) found |= n == name;
   if (!found) throw InputError(path + ": --body " + name + ": no such instrumented body in the run");
   io::H5Reader f(path);
+  io::require_complete_run(f, path);
   const std::string g = "/instruments/" + name;
   if (!f.has(g + "/gyro/measured") || !f.has(g + "/camera/position"))
     throw InputError(path + ": " + g + ": needs both a gyro and a camera");

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/error.hpp"
+
 namespace millsim::io {
 namespace {
 
@@ -704,6 +706,16 @@ std::vector<std::string> H5Reader::datasets() const {
   if (rc < 0) at.fail("cannot list datasets");
   std::sort(found.begin(), found.end());
   return found;
+}
+
+void require_complete_run(const H5Reader& f, const std::string& path) {
+  double complete = 0;
+  try {
+    complete = f.attr_double("/", "complete");
+  } catch (const std::exception&) {
+    complete = 0;  // missing: the writer never reached finish()
+  }
+  if (complete != 1) throw InputError(path + ": not a complete run (attribute complete is missing or 0)");
 }
 
 }  // namespace millsim::io

@@ -138,4 +138,10 @@ class H5Reader {
   std::unique_ptr<Impl> impl_;
 };
 
+// A run file gets the root attribute complete = 1 only when its run ended
+// normally; readers call this so that a file from a crashed or killed writer
+// (or a copy made mid-run) is never measured as if it were a whole run. Throws
+// InputError "PATH: not a complete run (attribute complete is missing or 0)".
+void require_complete_run(const H5Reader& f, const std::string& path);
+
 }  // namespace millsim::io

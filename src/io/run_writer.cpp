@@ -1,6 +1,9 @@
 #include "io/run_writer.hpp"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <cstdio>
 #include <algorithm>
@@ -240,9 +243,42 @@ void put(Series* s, double v) { s->append(&v); }
 
 }  // namespace
 
+namespace {
+// A run killed with SIGKILL (or by the OOM killer) cannot remove its
+// OUT.tmp-PID; the next run of the same OUT removes those whose writer is gone.
+// A live pid, or one we may not signal (EPERM: another user's), is left alone.
+void remove_stale_temporaries(const std::string& final_path) {
+  namespace fs = std::filesystem;
+  const fs::path out(final_path);
+  const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  const std::string prefix = out.filename().string() + ".tmp-";
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(pid, 0) != 0 && errno == ESRCH) {
+      std::error_code rm;
+      fs::remove(it->path(), rm);
+    }
+  }
+}
+}  // namespace
+
 RunWriter::RunWriter(const std::string& final_path, const MillModel& m)
     : final_(final_path), tmp_(final_path + ".tmp-" + std::to_string(::getpid())) {
-  impl_ = std::make_unique<Impl>(tmp_, m);
+  remove_stale_temporaries(final_path);
+  try {
+    impl_ = std::make_unique<Impl>(tmp_, m);
+  } catch (...) {
+    // The destructor does not run for a constructor that throws, and the file may already exist.
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+    throw;
+  }
 }
 
 RunWriter::~RunWriter() {

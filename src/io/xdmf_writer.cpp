@@ -216,6 +216,7 @@ std::string document(const std::string& run_path, const std::string& xmf_path, s
   const H5Reader f(run_path);
   for (const char* p : {"/time", "/mill/angle", "/bodies/name", "/bodies/radius", "/bodies/mass"})
     if (!f.has(p)) throw InputError(run_path + ": not a millsim run file (no " + std::string(p) + ")");
+  require_complete_run(f, run_path);
   const fs::path dir = fs::absolute(xmf_path).parent_path();
   const std::string ref = fs::absolute(run_path).lexically_normal().lexically_relative(dir.lexically_normal()).string();
   Doc d(f, ref);
