@@ -63,7 +63,7 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     k.w_b = wb;
     k.wall = c.b < 0;
 
-    const int e = ws.match[ci];
+    const int e = c.b >= 0 ? take_pair_history(s.history[c.a], c.b) : ws.match[ci];
     ContactHistory h = e >= 0 ? s.history[c.a][e].h : ContactHistory{};
     c.f = ContactForces{};
     m.law->evaluate(m.pair(A.material, mat_b), k, h, c.f);

@@ -19,27 +19,36 @@ double history_window_cos(const MillModel& m) {
   return std::min(m.merge_cos, std::cos(M_PI / 180));
 }
 
+int take_pair_history(std::vector<HistoryEntry>& prev, int b) {
+  for (std::size_t ei = 0; ei < prev.size(); ++ei) {
+    HistoryEntry& e = prev[ei];
+    if (e.b != b) continue;
+    if (e.taken) return -1;
+    e.taken = true;
+    return static_cast<int>(ei);
+  }
+  return -1;
+}
+
+// Mesh contacts only: body pairs are matched where their forces are computed
+// (take_pair_history), so the pass over the many pair contacts reads each
+// body's history once.
 void match_history(const MillModel& m, MillState& s, Workspace& ws) {
   const double window = history_window_cos(m);
   ws.match.assign(s.contacts.size(), -1);
   ws.candidates.clear();
   for (std::size_t ci = 0; ci < s.contacts.size(); ++ci) {
     const Contact& c = s.contacts[ci];
+    if (c.b >= 0) continue;
     std::vector<HistoryEntry>& prev = s.history[c.a];
     for (std::size_t ei = 0; ei < prev.size(); ++ei) {
-      HistoryEntry& e = prev[ei];
+      const HistoryEntry& e = prev[ei];
       if (e.b != c.b) continue;
-      if (c.b >= 0) {
-        if (!e.taken) {
-          e.taken = true;
-          ws.match[ci] = static_cast<int>(ei);
-        }
-        break;
-      }
       const double d = e.normal.dot(c.normal);
       if (d >= window) ws.candidates.push_back({d, static_cast<int>(ci), static_cast<int>(ei)});
     }
   }
+  if (ws.candidates.empty()) return;
   // Best first; ties go to the earlier contact and entry, so the result depends only on the state.
   std::sort(ws.candidates.begin(), ws.candidates.end(), [](const auto& x, const auto& y) {
     if (x.dot != y.dot) return x.dot > y.dot;
