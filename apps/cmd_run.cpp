@@ -13,6 +13,7 @@
 #include "io/run_writer.hpp"
 #include "io/xdmf_writer.hpp"
 #include "output_path.hpp"
+#include "run_estimate.hpp"
 #include "progress.hpp"
 #include "scene/load_scene.hpp"
 #include "scene/start_file.hpp"
@@ -30,6 +31,7 @@ struct RunArgs {
   std::vector<std::string> sets;
   std::string restart;
   bool quiet = false;
+  bool force = false;
 };
 
 // The scene's mesh files, as load_scene resolves them, so that -o cannot name one.
@@ -84,6 +86,9 @@ int run(const RunArgs& a) {
   std::vector<std::string> inputs = mesh_files(m, a.scene);
   inputs.insert(inputs.end(), {a.scene, a.restart, m.start.empty() ? std::string() : m.start.source});
   check_output_path("--out", a.out, inputs);
+  const RunEstimate est = estimate_run(m);
+  if (!a.force) check_estimate(est, std::filesystem::path(a.out).parent_path().string());
+  if (!a.quiet) std::fprintf(stderr, "millsim run: %s\n", est.line().c_str());
 
   MillState s;
   try {
@@ -166,6 +171,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--restart", args->restart,
                   "Start every body from this run file's last output sample (docs/scene-format.md, Starting from a file)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress output");
+  cmd->add_flag("--force", args->force, "Run even when the estimate exceeds the machine's memory, disk or 30 days");
   cmd->callback([args] {
     const int rc = run(*args);
     if (rc != 0) throw CLI::RuntimeError(rc);

@@ -95,6 +95,13 @@ void compile_model(MillModel& m, const StepChoice& choice) {
     throw InputError("simulation.dt: " + fmt(m.dt) + " s exceeds t_c/10 = " + fmt(tc / 10) +
                      " s (contact time t_c = " + fmt(tc) + " s of the stiffest pair, " + which + ")");
   if (!(m.duration >= 0)) throw InputError("simulation.duration: must be >= 0");
+  // The run loop counts steps in 64-bit integers; far below that, a run of more
+  // than 1e10 steps is a unit slip (duration in ms, dt in us), not a study.
+  const double steps = (m.settle_time + m.duration) / m.dt;
+  if (!(steps <= kMaxSteps))
+    throw InputError(std::string(choice.dt > 0 ? "simulation.dt: " : "simulation.duration: ") + fmt(m.settle_time) +
+                     " s settling + " + fmt(m.duration) +
+                     " s driven at dt = " + fmt(m.dt) + " s is " + fmt(steps) + " steps, more than " + fmt(kMaxSteps));
   // Whole steps: the drive then starts at exactly t = 0 and outputs land on steps.
   m.settle_time = std::ceil(m.settle_time / m.dt - 1e-9) * m.dt;
 }

@@ -6,6 +6,8 @@
 
 namespace millsim {
 
+constexpr double kMaxSteps = 1e10;  // settle + driven steps a scene may ask for
+
 struct StepChoice {
   double dt = 0;            // s, 0: dt_fraction * t_c
   double dt_fraction = 0.02;

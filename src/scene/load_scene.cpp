@@ -258,6 +258,17 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
     if (has_count) {
       const std::int64_t c = charge.integer("count");
       if (c < 0) charge.fail("count", "must be >= 0");
+      // Before anything is allocated: a count the mill cannot hold at the densest
+      // packing is a typo, not a run (10 million balls once took 5 GB to find out).
+      if (m.mill_radius > 0 && m.mill_length > 0) {
+        const double vbody = b.shape == Shape::Sphere ? 4.0 / 3.0 * M_PI * std::pow(b.radius, 3)
+                                                      : M_PI * b.radius * b.radius * b.length;
+        const double room = 0.7405 * M_PI * m.mill_radius * m.mill_radius * m.mill_length / vbody;
+        if (static_cast<double>(c) > room)
+          charge.fail("count", std::to_string(c) + " bodies do not fit in the mill (room for at most " +
+                                   std::to_string(static_cast<long long>(room)) + " at the densest packing)");
+      }
+      if (c > 100000000) charge.fail("count", "must be <= 100,000,000");
       count = static_cast<int>(c);
     } else {
       const double J = charge.in_range("fill_fraction", 0.0, 0.6, 0.3);
@@ -285,6 +296,9 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   for (const TableReader& t : top.tables("instrumented")) {
     BodyModel b = read_body(t, mats);
     b.name = t.string("name");
+    for (const auto& other : m.bodies)
+      if (other.instrumented && other.name == b.name)
+        t.fail("name", "\"" + b.name + "\" names another [[instrumented]] body already (names must be unique)");
     b.instrumented = true;
     if (t.has("position")) b.start = t.vec3("position");
     m.bodies.push_back(b);
