@@ -2,6 +2,7 @@
 // [--corrections FILE] [--fps HZ] [--rim-calibration R_M]: follows the colour marker through a folder of
 // PNG frames or a video file (docs/tracker.md) and writes a lab-format track.csv.
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -39,7 +40,8 @@ void add_track_command(CLI::App& app) {
     // The status sidecar is written beside the track, so both must spare the inputs.
     check_output_path("--out", a->out, {a->frames, a->config, a->corrections});
     TrackerConfig cfg = a->config.empty() ? TrackerConfig{} : read_tracker_config(a->config);
-    const Corrections corr = a->corrections.empty() ? Corrections{} : read_corrections(a->corrections);
+    std::map<int, int> corr_line;
+    const Corrections corr = a->corrections.empty() ? Corrections{} : read_corrections(a->corrections, &corr_line);
     const std::unique_ptr<FrameSource> src = open_frame_source(a->frames, a->fps);
     // The loop of track(), so that a correction beyond the last frame (a video's
     // frame count is known only once it is read) is reported against its file.
@@ -49,6 +51,8 @@ void add_track_command(CLI::App& app) {
     double t = 0;
     bool first = true;
     while (src->next(img, t)) {
+      // Only now is the frame size known; refuse before anything is printed or written.
+      if (first) check_corrections_in_frame(corr, corr_line, a->corrections, img.width, img.height);
       if (first && a->rim) {
         RimFit fit;
         try {

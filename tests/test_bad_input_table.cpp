@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "test_io.hpp"
+#include "tracker/image.hpp"
+#include "tracker/png_io.hpp"
 
 namespace fs = std::filesystem;
 
@@ -70,6 +72,16 @@ TEST(BadInput, TableOfRefusals) {
   std::string dup = scene;
   dup.replace(dup.find("name = \"disk_2\""), 15, "name = \"disk_1\"");
   std::ofstream(d / "dup.toml") << dup;
+  // 7. A shell mesh with a NaN vertex (ASCII STL), in a copy of the scene.
+  std::ofstream(d / "nan.stl") << "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                                  "vertex 0 nan 0\nendloop\nendfacet\nendsolid t\n";
+  std::string nan_scene = scene;
+  nan_scene.replace(nan_scene.find(d / "shell.stl"), (d / "shell.stl").size(), d / "nan.stl");
+  std::ofstream(d / "nan.toml") << nan_scene;
+  // 8. Two 320 x 240 frames and a correction far outside them.
+  fs::create_directories(d / "frames");
+  for (const char* name : {"f0.png", "f1.png"}) tracker::write_png(tracker::Image(320, 240), d / ("frames/" + std::string(name)));
+  std::ofstream(d / "outcorr.csv") << "frame,x_px,y_px\n0,-5000,99999\n";
   const std::string before_scene = read_text(d / "s.toml"), before_mesh = read_text(mesh),
                     before_run = read_text(d / "run.h5"), before_corr = read_text(d / "corr.csv");
 
@@ -98,7 +110,10 @@ TEST(BadInput, TableOfRefusals) {
       {"compare --json is an input", "compare {D}/run.h5 {D}/run.h5 --json {D}/run.h5", 2,
        E + "--json {D}/run.h5: is the input {D}/run.h5; not overwriting it", ""},
       // 4. Every exit path removes the temporary; a killed run's stale one is removed by the next.
-      {"error after the writer opened", "run {D}/dup.toml -o {D}/dup.h5" + quick, 1, E + "HDF5 file ", "{D}/dup.h5.tmp-",
+      // (A duplicate [[instrumented]] name once failed only after the writer had
+      // opened; since item 3 the scene reader refuses it first. No temporary either way.)
+      {"duplicate instrumented name", "run {D}/dup.toml -o {D}/dup.h5" + quick, 2,
+       E + "{D}/dup.toml: instrumented.1.name: \"disk_1\" names another [[instrumented]] body already", "{D}/dup.h5.tmp-",
        true},
       {"SIGHUP during run", "run {S} -o {D}/hup.h5 --duration 100 -q", 130, "millsim run: interrupted at t = ",
        "{D}/hup.h5.tmp-", true, SIGHUP},
@@ -118,6 +133,14 @@ TEST(BadInput, TableOfRefusals) {
       {"export-xdmf incomplete", "export-xdmf {D}/inc.h5", 2, E + "{D}/inc.h5" + inc, "{D}/inc.xmf"},
       {"render incomplete", "render {D}/inc.h5 --out {D}/inc.mp4", 2, E + "{D}/inc.h5" + inc, "{D}/inc.mp4"},
       {"track-validate incomplete", "track-validate {D}/inc.h5", 2, E + "{D}/inc.h5" + inc, ""},
+      // 7. A non-finite mesh vertex is refused, naming the file and the vertex.
+      {"NaN mesh vertex", "run {D}/nan.toml -o {D}/nan.h5" + quick, 2,
+       E + "{D}/nan.toml: mill.parts.0.mesh: {D}/nan.stl: vertex 2 (0, nan, 0) of face 0 is not finite", "{D}/nan.h5"},
+      // 8. A tracker correction outside the frame, refused once the frame size is known.
+      {"correction outside the frame", "track {D}/frames --corrections {D}/outcorr.csv --out {D}/t.csv", 2,
+       E + "{D}/outcorr.csv:2: correction (-5000, 99999) px of frame 0 is outside the 320 x 240 px frame "
+           "(x in [0, 320), y in [0, 240))",
+       "{D}/t"},
   };
   for (const Row& r : table) {
     const std::string err = d / "err.txt";

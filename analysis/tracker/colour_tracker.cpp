@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "lab/csv_table.hpp"
@@ -287,7 +288,7 @@ const char* status_name(Status s) {
   return "?";
 }
 
-Corrections read_corrections(const std::string& file) {
+Corrections read_corrections(const std::string& file, std::map<int, int>* line_of) {
   const lab::CsvTable t = lab::read_csv(file, {"frame", "x_px", "y_px"});
   Corrections c;
   for (std::size_t i = 0; i < t.rows.size(); ++i) {
@@ -297,8 +298,21 @@ Corrections read_corrections(const std::string& file) {
     const int k = static_cast<int>(f);
     if (!c.emplace(k, std::array<double, 2>{t.rows[i][1], t.rows[i][2]}).second)
       lab::fail_at(file, t.line[i], "frame " + std::to_string(k) + " is corrected twice");
+    if (line_of) (*line_of)[k] = t.line[i];
   }
   return c;
+}
+
+void check_corrections_in_frame(const Corrections& c, const std::map<int, int>& line_of, const std::string& file,
+                                int width, int height) {
+  for (const auto& [k, uv] : c) {
+    if (uv[0] >= 0 && uv[0] < width && uv[1] >= 0 && uv[1] < height) continue;
+    const auto it = line_of.find(k);
+    std::ostringstream s;
+    s << "correction (" << uv[0] << ", " << uv[1] << ") px of frame " << k << " is outside the " << width << " x "
+      << height << " px frame (x in [0, " << width << "), y in [0, " << height << "))";
+    lab::fail_at(file, it == line_of.end() ? 0 : it->second, s.str());
+  }
 }
 
 ColourTracker::ColourTracker(TrackerConfig cfg, Corrections corrections)
@@ -336,7 +350,10 @@ std::vector<FrameResult> track(FrameSource& src, const TrackerConfig& cfg, const
   std::vector<FrameResult> out;
   Image img;
   double t = 0;
-  while (src.next(img, t)) out.push_back(tr.process(img, t));
+  while (src.next(img, t)) {
+    if (out.empty()) check_corrections_in_frame(corrections, {}, "corrections", img.width, img.height);
+    out.push_back(tr.process(img, t));
+  }
   if (!corrections.empty() && corrections.rbegin()->first >= static_cast<int>(out.size()))
     throw InputError("corrections: frame " + std::to_string(corrections.rbegin()->first) +
                      " is beyond the last frame (" + std::to_string(static_cast<int>(out.size()) - 1) + ")");

@@ -59,8 +59,15 @@ struct FrameResult {
 // Frame index (0-based, in source order) -> corrected (u, v) in px.
 using Corrections = std::map<int, std::array<double, 2>>;
 // CSV with columns frame, x_px, y_px (the lab CSV rules: docs/lab-data-format.md).
-// frame must be a whole number >= 0 and appear once.
-Corrections read_corrections(const std::string& file);
+// frame must be a whole number >= 0 and appear once. `line_of`, if given,
+// gets the file line of each frame's row, for check_corrections_in_frame.
+Corrections read_corrections(const std::string& file, std::map<int, int>* line_of = nullptr);
+
+// The frame size is known only once the first frame is read: throws InputError
+// "FILE:LINE: correction (x, y) px of frame K is outside the W x H px frame"
+// for the first correction not in [0, W) x [0, H) (NaN included).
+void check_corrections_in_frame(const Corrections& c, const std::map<int, int>& line_of, const std::string& file,
+                                int width, int height);
 
 // Frame-to-frame association. The previous position is that of the frame just
 // before, if it had one: after a lost or ambiguous frame the marker is looked
