@@ -112,6 +112,10 @@ int run(const RunArgs& a) {
     std::fprintf(stderr, "millsim run: interrupted at t = %.3f s; no output written\n", s.time);
     return 130;
   }
+  if (!r.failed.empty()) {
+    writer.abandon();
+    throw InputError(a.scene + ": " + r.failed + "; no output written");
+  }
   writer.finish(m, s, r);
   const std::string xmf = io::default_xdmf_path(a.out);
   try {
@@ -142,6 +146,8 @@ int run(const RunArgs& a) {
                 m.duration, m.measure_from, e.work_in / m.duration);
   }
   std::printf("  energy at end   kinetic %.4g J, potential %.4g J, elastic %.4g J\n", ek, ep, e.elastic());
+  std::printf("  containment     %d bodies outside the mill at worst; largest overlap %.3g of a radius\n",
+              r.max_escaped, r.max_overlap);
   std::printf("  books           %.4g J dissipated (normal %.4g, tangential %.4g, rolling %.4g), torque model %.4g J,"
               " integrator %.4g J (%.2g of the work)\n", e.dissipated(), e.diss_n, e.diss_t, e.diss_r, e.diss_torque,
               e.integrator(), e.work_in > 0 ? e.integrator() / e.work_in : 0.0);

@@ -357,8 +357,10 @@ void RunWriter::on_instrumented(const MillModel& m, const MillState& s) {
 void RunWriter::finish(const MillModel& m, const MillState& s, const RunResult& r) {
   impl_->file.set_attr("/", "steps", static_cast<std::int64_t>(s.step));
   impl_->file.set_attr("/energy", "balance_error", balance_error(m, s));
+  // What the health watch saw (docs/reliability.md): a complete file had neither past its limits.
+  impl_->file.set_attr("/", "max_escaped", static_cast<std::int64_t>(r.max_escaped));
+  impl_->file.set_attr("/", "max_overlap_over_radius", r.max_overlap);
   impl_->file.set_attr("/", "complete", std::int64_t{1});
-  (void)r;
   impl_->file.close();
   std::filesystem::rename(tmp_, final_);
   done_ = true;

@@ -5,6 +5,7 @@
 
 #include "dynamics/energy.hpp"
 #include "dynamics/step.hpp"
+#include "sim/health_watch.hpp"
 
 namespace millsim {
 
@@ -105,8 +106,13 @@ RunResult run_simulation(const MillModel& m, MillState& s, Workspace& ws, RunObs
       r.work_in_at_measure = s.energy.work_in;
     }
     if (obs) obs->on_step(m, s, ws, k);
-    if (obs && k % stride == 0) {
-      obs->on_output(m, s, means());
+    if (k % stride == 0) {
+      const Health h = check_health(m, s);
+      r.max_escaped = std::max(r.max_escaped, h.escaped);
+      r.max_overlap = std::max(r.max_overlap, h.worst_overlap);
+      r.failed = health_failure(m, s, h);
+      if (!r.failed.empty()) break;
+      if (obs) obs->on_output(m, s, means());
       clear_sum();
     }
     if (obs && k % istride == 0 && m.charge_count < m.body_count()) obs->on_instrumented(m, s);

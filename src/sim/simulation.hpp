@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "dynamics/workspace.hpp"
@@ -44,6 +45,9 @@ struct RunResult {
   double driven_wall = 0;   // s
   bool interrupted = false;
   double work_in_at_measure = 0;  // J, the drive's work when the measurement window opened
+  std::string failed;             // why the health watch stopped the run ("" if it did not)
+  int max_escaped = 0;            // bodies outside the mill, the most at any output sample
+  double max_overlap = 0;         // the largest overlap over the radius seen at an output sample
   bool measured = false;          // the run reached the window
   Workspace* workspace = nullptr;
 };

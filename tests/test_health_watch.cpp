@@ -1,0 +1,63 @@
+// Claim: a run whose bodies leave the mill, or whose contacts sink past three
+// quarters of a radius, stops with one line saying what, where and when, and
+// leaves no file; a healthy run records what the watch saw.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "io/h5file.hpp"
+#include "test_io.hpp"
+
+namespace millsim::test {
+namespace {
+
+struct Ran {
+  int rc;
+  std::string err;
+};
+
+Ran run_lab2d(const TempDir& d, const std::string& args) {
+  const std::string cmd = std::string(MILLSIM_BINARY) + " run " + MILLSIM_SOURCE_DIR + "/scenes/lab-2d.toml " + args +
+                          " --quiet -o " + d / "out.h5" + " > /dev/null 2> " + d / "err.txt";
+  const int status = std::system(cmd.c_str());
+  return Ran{WEXITSTATUS(status), read_text(d / "err.txt")};
+}
+
+TEST(HealthWatch, EscapesAndDeepOverlapsEndTheRunWithoutAFile) {
+  TempDir d;
+  const std::string scene = std::string("millsim: error: ") + MILLSIM_SOURCE_DIR + "/scenes/lab-2d.toml: t = ";
+  const std::vector<std::pair<std::string, std::string>> rows = {
+      // Gravity of 1e30: every body tunnels through the shell in its first driven step.
+      {"--set simulation.gravity=[0,-1e30,0] --duration 1 --set simulation.settle_time=0.2", "39 bodies left the mill"},
+      // A mesh in mm read as m (scale 1000): the shell is 1,000 times too big for mill.radius.
+      {"--set mill.scale=1000 --duration 0.5", "39 bodies left the mill (body 0 at r = "},
+      // 1e6 % critical: the liner drives bodies into each other faster than the springs hold.
+      {"--set drive.speed_percent_critical=1e6 --duration 1 --set simulation.settle_time=0.2",
+       "a contact overlaps by "},
+  };
+  for (const auto& [args, what] : rows) {
+    const Ran r = run_lab2d(d, args);
+    EXPECT_EQ(r.rc, 2) << args;
+    EXPECT_EQ(r.err.rfind(scene, 0), 0u) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find("; no output written"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    for (const auto& e : std::filesystem::directory_iterator(d.path))
+      EXPECT_EQ(e.path().filename().string().rfind("out.", 0), std::string::npos) << args << ": left " << e.path();
+  }
+}
+
+TEST(HealthWatch, AHealthyRunRecordsWhatTheWatchSaw) {
+  TempDir d;
+  const Ran r = run_lab2d(d, "--duration 1 --set simulation.settle_time=0.3");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  io::H5Reader f(d / "out.h5");
+  EXPECT_EQ(f.attr_int("/", "max_escaped"), 0);
+  const double overlap = f.attr_double("/", "max_overlap_over_radius");
+  EXPECT_GT(overlap, 0.01);   // the bed presses into itself under gravity
+  EXPECT_LT(overlap, 0.5);
+}
+
+}  // namespace
+}  // namespace millsim::test
