@@ -15,11 +15,12 @@ Summary summarize(const Samples& s, std::uint64_t seed) {
   r.m = stats::moments(s.x);
   r.mean_ci = stats::mean_ci_thesis(r.m);
   r.sd_ci = stats::sd_ci_thesis(r.m);
-  r.tau = stats::integrated_autocorrelation_time(s.x);
-  r.n_eff = stats::effective_sample_size(s.x);
-  r.mean_ci_ess = stats::mean_ci_ess(s.x);
-  r.sd_ci_ess = stats::sd_ci_ess(s.x);
-  r.boot = stats::block_bootstrap(s.x, seed, 500);
+  const stats::CorrelatedIntervals ci = stats::correlated_intervals(s.x);
+  r.tau = ci.tau;
+  r.n_eff = ci.n_eff;
+  r.mean_ci_ess = ci.mean_ci_ess;
+  r.sd_ci_ess = ci.sd_ci_ess;
+  r.boot = stats::block_bootstrap(s.x, seed, 500, ci.block);
   std::vector<double> sorted = s.x;
   std::sort(sorted.begin(), sorted.end());
   for (int k = 0; k <= 100; ++k) r.quantiles.push_back(stats::quantile_sorted(sorted, k / 100.0));

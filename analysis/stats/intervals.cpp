@@ -205,14 +205,32 @@ Sokal sokal(const std::vector<double>& x) {
 
 // Unbiased integer in [0, n) from the generator's raw output: std::uniform_int_distribution is
 // implementation-defined, which would break "same seed, same interval" across standard libraries.
-std::size_t draw_index(std::mt19937_64& gen, std::size_t n) {
-  const std::uint64_t range = n, limit = std::numeric_limits<std::uint64_t>::max() -
-                                        std::numeric_limits<std::uint64_t>::max() % range;
-  std::uint64_t r;
-  do r = gen();
-  while (r >= limit);
-  return static_cast<std::size_t>(r % range);
-}
+// r % n by a multiply instead of a 64-bit division (the division was a tenth of `measure` on long
+// lab files, one draw per sample and replicate): q = floor(r m / 2^64) with m = floor((2^64-1)/n)
+// is q_true or q_true - 1 (r m / 2^64 > r/n - 1 since m > 2^64/n - 1 and r < 2^64), so one
+// conditional subtraction gives r % n exactly.
+class IndexDraw {
+ public:
+  explicit IndexDraw(std::size_t n)
+      : n_(n),
+        limit_(std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n),
+        m_(std::numeric_limits<std::uint64_t>::max() / n) {}
+  std::uint64_t mod(std::uint64_t r) const {
+    const std::uint64_t q = static_cast<std::uint64_t>((static_cast<unsigned __int128>(r) * m_) >> 64);
+    std::uint64_t rem = r - q * n_;
+    if (rem >= n_) rem -= n_;
+    return rem;
+  }
+  std::size_t operator()(std::mt19937_64& gen) const {
+    std::uint64_t r;
+    do r = gen();
+    while (r >= limit_);
+    return static_cast<std::size_t>(mod(r));
+  }
+
+ private:
+  std::uint64_t n_, limit_, m_;
+};
 
 Interval percentile_interval(std::vector<double> v, double level) {
   // A resample can come out constant (short series, long blocks); its skewness is NaN and has no rank.
@@ -353,6 +371,80 @@ std::size_t automatic_block_length(const std::vector<double>& x) {
   return static_cast<std::size_t>(std::clamp(std::ceil(b), 1.0, cap));
 }
 
+CorrelatedIntervals correlated_intervals(const std::vector<double>& x, double level) {
+  // The same numbers as integrated_autocorrelation_time, effective_sample_size, mean_ci_ess,
+  // sd_ci_ess and automatic_block_length, from one autocorrelation of x and one of (x - mean)^2
+  // instead of four and one: the FFTs are most of their cost on long series.
+  const Sokal s = sokal(x);
+  const Moments m = moments(x);
+  const double n = static_cast<double>(x.size());
+  CorrelatedIntervals r;
+  r.tau = s.tau;
+  r.n_eff = n / std::max(1.0, s.tau);
+  r.mean_ci_ess = mean_ci(m, r.n_eff, level);
+  std::vector<double> sq(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) sq[i] = (x[i] - m.mean) * (x[i] - m.mean);
+  r.sd_ci_ess = sd_ci(m, n / std::max(1.0, integrated_autocorrelation_time(sq)), level);
+  const double cap = std::max(1.0, std::floor(std::min(3 * std::sqrt(n), n / 3)));
+  r.block = !(s.g_ratio > 0) ? 1
+                             : static_cast<std::size_t>(
+                                   std::clamp(std::ceil(std::cbrt(1.5 * s.g_ratio * s.g_ratio * n)), 1.0, cap));
+  return r;
+}
+
+namespace {
+
+// Moments of replicates rep0 .. rep0 + kLanes - 1 of the circular block bootstrap, without building
+// the resamples: replicate g's sample i is xx[start[g][i / block] + i % block], xx being x followed by
+// its first `block` samples (so no modulo). Each lane adds its own samples in sample order, the same
+// two passes and the same operations as stats::moments, so every replicate's moments are bit for bit
+// those of moments(resample); the lanes only run side by side (independent dependency chains, SIMD).
+constexpr int kLanes = 4;
+typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
+
+void replicate_moments(const std::vector<double>& xx, std::size_t n, std::size_t block,
+                       const std::size_t* const* starts, Moments* out) {
+  const std::size_t blocks = (n + block - 1) / block;
+  Lanes sum = {0, 0, 0, 0};
+  for (std::size_t q = 0; q < blocks; ++q) {
+    const std::size_t len = std::min(block, n - q * block);
+    const double *p0 = &xx[starts[0][q]], *p1 = &xx[starts[1][q]], *p2 = &xx[starts[2][q]], *p3 = &xx[starts[3][q]];
+    for (std::size_t j = 0; j < len; ++j) {
+      const Lanes v = {p0[j], p1[j], p2[j], p3[j]};
+      sum += v;
+    }
+  }
+  const double nn = static_cast<double>(n);
+  const Lanes mean = sum / nn;
+  Lanes s2 = {0, 0, 0, 0}, s3 = s2, s4 = s2;
+  for (std::size_t q = 0; q < blocks; ++q) {
+    const std::size_t len = std::min(block, n - q * block);
+    const double *p0 = &xx[starts[0][q]], *p1 = &xx[starts[1][q]], *p2 = &xx[starts[2][q]], *p3 = &xx[starts[3][q]];
+    for (std::size_t j = 0; j < len; ++j) {
+      const Lanes v = {p0[j], p1[j], p2[j], p3[j]};
+      const Lanes d = v - mean, d2 = d * d;
+      s2 += d2;
+      s3 += d2 * d;
+      s4 += d2 * d2;
+    }
+  }
+  for (int g = 0; g < kLanes; ++g) {
+    const double m2 = s2[g] / nn, m3 = s3[g] / nn, m4 = s4[g] / nn;
+    Moments& m = out[g];
+    m.n = n;
+    m.mean = mean[g];
+    m.sd = std::sqrt(s2[g] / (nn - 1));
+    if (m2 > 0) {
+      m.skewness = m3 / std::pow(m2, 1.5);
+      m.kurtosis = m4 / (m2 * m2);
+    } else {
+      m.skewness = m.kurtosis = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+}
+
+}  // namespace
+
 BootstrapResult block_bootstrap(const std::vector<double>& x, std::uint64_t seed, int replicates,
                                 std::size_t block, double level) {
   check_probability(level, "block_bootstrap level");
@@ -361,18 +453,30 @@ BootstrapResult block_bootstrap(const std::vector<double>& x, std::uint64_t seed
   const std::size_t n = whole.n;
   BootstrapResult r;
   r.block = block == 0 ? automatic_block_length(x) : std::min(block, n);
+  const std::size_t b = r.block, blocks = (n + b - 1) / b;
   std::mt19937_64 gen(seed);
-  std::vector<double> y(n), mean(replicates), sd(replicates), skew(replicates), kurt(replicates);
-  for (int rep = 0; rep < replicates; ++rep) {
-    for (std::size_t pos = 0; pos < n;) {
-      const std::size_t start = draw_index(gen, n);
-      for (std::size_t j = 0; j < r.block && pos < n; ++j) y[pos++] = x[(start + j) % n];
+  const IndexDraw draw_index(n);
+  std::vector<std::size_t> start(static_cast<std::size_t>(kLanes) * blocks);
+  std::vector<double> xx(n + b);
+  std::copy(x.begin(), x.end(), xx.begin());
+  std::copy(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(b), xx.begin() + static_cast<std::ptrdiff_t>(n));
+
+  std::vector<double> mean(replicates), sd(replicates), skew(replicates), kurt(replicates);
+  for (int rep0 = 0; rep0 < replicates; rep0 += kLanes) {
+    // The block starts of this group's replicates, drawn in the order a replicate-by-replicate
+    // resampling draws them. A short last group repeats its last replicate; the copy is dropped.
+    const int here = std::min(kLanes, replicates - rep0);
+    for (std::size_t k = 0; k < static_cast<std::size_t>(here) * blocks; ++k) start[k] = draw_index(gen);
+    const std::size_t* starts[kLanes];
+    for (int g = 0; g < kLanes; ++g) starts[g] = &start[static_cast<std::size_t>(std::min(g, here - 1)) * blocks];
+    Moments m[kLanes];
+    replicate_moments(xx, n, b, starts, m);
+    for (int g = 0; g < kLanes && rep0 + g < replicates; ++g) {
+      mean[rep0 + g] = m[g].mean;
+      sd[rep0 + g] = m[g].sd;
+      skew[rep0 + g] = m[g].skewness;
+      kurt[rep0 + g] = m[g].kurtosis;
     }
-    const Moments m = moments(y);
-    mean[rep] = m.mean;
-    sd[rep] = m.sd;
-    skew[rep] = m.skewness;
-    kurt[rep] = m.kurtosis;
   }
   r.mean = percentile_interval(std::move(mean), level);
   r.sd = percentile_interval(std::move(sd), level);

@@ -66,4 +66,14 @@ BootstrapResult block_bootstrap(const std::vector<double>& x, std::uint64_t seed
 // above instead of their flat-top one; clamped to [1, min(3 sqrt(n), n/3)].
 std::size_t automatic_block_length(const std::vector<double>& x);
 
+// integrated_autocorrelation_time, effective_sample_size, mean_ci_ess, sd_ci_ess and
+// automatic_block_length of one series at once, identical to calling each (two autocorrelations in
+// all instead of five).
+struct CorrelatedIntervals {
+  double tau = 1, n_eff = 0;
+  Interval mean_ci_ess, sd_ci_ess;
+  std::size_t block = 1;
+};
+CorrelatedIntervals correlated_intervals(const std::vector<double>& x, double level = 0.95);
+
 }  // namespace millsim::stats
