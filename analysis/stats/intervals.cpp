@@ -400,34 +400,44 @@ namespace {
 // two passes and the same operations as stats::moments, so every replicate's moments are bit for bit
 // those of moments(resample); the lanes only run side by side (independent dependency chains, SIMD).
 constexpr int kLanes = 4;
-typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
+
+typedef double Pair __attribute__((vector_size(2 * sizeof(double))));
 
 void replicate_moments(const std::vector<double>& xx, std::size_t n, std::size_t block,
                        const std::size_t* const* starts, Moments* out) {
+  // Two SSE pairs rather than one 4-wide vector: baseline x86-64 has no 4-wide registers, and GCC
+  // keeps a 4-wide generic vector on the stack.
   const std::size_t blocks = (n + block - 1) / block;
-  Lanes sum = {0, 0, 0, 0};
+  Pair sa = {0, 0}, sb = {0, 0};
   for (std::size_t q = 0; q < blocks; ++q) {
     const std::size_t len = std::min(block, n - q * block);
     const double *p0 = &xx[starts[0][q]], *p1 = &xx[starts[1][q]], *p2 = &xx[starts[2][q]], *p3 = &xx[starts[3][q]];
     for (std::size_t j = 0; j < len; ++j) {
-      const Lanes v = {p0[j], p1[j], p2[j], p3[j]};
-      sum += v;
+      const Pair va = {p0[j], p1[j]}, vb = {p2[j], p3[j]};
+      sa += va;
+      sb += vb;
     }
   }
   const double nn = static_cast<double>(n);
-  const Lanes mean = sum / nn;
-  Lanes s2 = {0, 0, 0, 0}, s3 = s2, s4 = s2;
+  const Pair ma = sa / nn, mb = sb / nn;
+  Pair a2 = {0, 0}, a3 = a2, a4 = a2, b2 = a2, b3 = a2, b4 = a2;
   for (std::size_t q = 0; q < blocks; ++q) {
     const std::size_t len = std::min(block, n - q * block);
     const double *p0 = &xx[starts[0][q]], *p1 = &xx[starts[1][q]], *p2 = &xx[starts[2][q]], *p3 = &xx[starts[3][q]];
     for (std::size_t j = 0; j < len; ++j) {
-      const Lanes v = {p0[j], p1[j], p2[j], p3[j]};
-      const Lanes d = v - mean, d2 = d * d;
-      s2 += d2;
-      s3 += d2 * d;
-      s4 += d2 * d2;
+      const Pair va = {p0[j], p1[j]}, vb = {p2[j], p3[j]};
+      const Pair da = va - ma, da2 = da * da, db = vb - mb, db2 = db * db;
+      a2 += da2;
+      a3 += da2 * da;
+      a4 += da2 * da2;
+      b2 += db2;
+      b3 += db2 * db;
+      b4 += db2 * db2;
     }
   }
+  const double mean[kLanes] = {ma[0], ma[1], mb[0], mb[1]};
+  const double s2[kLanes] = {a2[0], a2[1], b2[0], b2[1]}, s3[kLanes] = {a3[0], a3[1], b3[0], b3[1]},
+               s4[kLanes] = {a4[0], a4[1], b4[0], b4[1]};
   for (int g = 0; g < kLanes; ++g) {
     const double m2 = s2[g] / nn, m3 = s3[g] / nn, m4 = s4[g] / nn;
     Moments& m = out[g];
