@@ -12,16 +12,9 @@
 namespace millsim::test {
 namespace {
 
-struct Ran {
-  int rc;
-  std::string err;
-};
-
-Ran run_lab2d(const TempDir& d, const std::string& args) {
-  const std::string cmd = std::string(MILLSIM_BINARY) + " run " + MILLSIM_SOURCE_DIR + "/scenes/lab-2d.toml " + args +
-                          " --quiet -o " + d / "out.h5" + " > /dev/null 2> " + d / "err.txt";
-  const int status = std::system(cmd.c_str());
-  return Ran{WEXITSTATUS(status), read_text(d / "err.txt")};
+CliResult run_lab2d(const TempDir& d, const std::string& args) {
+  return run_millsim(d, "run " + std::string(MILLSIM_SOURCE_DIR) + "/scenes/lab-2d.toml " + args + " --quiet -o " +
+                            d / "out.h5");
 }
 
 TEST(HealthWatch, EscapesAndDeepOverlapsEndTheRunWithoutAFile) {
@@ -37,7 +30,7 @@ TEST(HealthWatch, EscapesAndDeepOverlapsEndTheRunWithoutAFile) {
        "a contact overlaps by "},
   };
   for (const auto& [args, what] : rows) {
-    const Ran r = run_lab2d(d, args);
+    const CliResult r = run_lab2d(d, args);
     EXPECT_EQ(r.rc, 2) << args;
     EXPECT_EQ(r.err.rfind(scene, 0), 0u) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(what), std::string::npos) << args << "\n" << r.err;
@@ -50,7 +43,7 @@ TEST(HealthWatch, EscapesAndDeepOverlapsEndTheRunWithoutAFile) {
 
 TEST(HealthWatch, AHealthyRunRecordsWhatTheWatchSaw) {
   TempDir d;
-  const Ran r = run_lab2d(d, "--duration 1 --set simulation.settle_time=0.3");
+  const CliResult r = run_lab2d(d, "--duration 1 --set simulation.settle_time=0.3");
   ASSERT_EQ(r.rc, 0) << r.err;
   io::H5Reader f(d / "out.h5");
   EXPECT_EQ(f.attr_int("/", "max_escaped"), 0);

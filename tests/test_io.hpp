@@ -2,7 +2,10 @@
 // What tests that read and write files share: a fresh folder for one test,
 // a file's text, and the message of the InputError a call throws.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cstdlib>
 
 #include <filesystem>
 #include <fstream>
@@ -44,6 +47,17 @@ inline std::string error_of(const std::function<void()>& f) {
     return e.what();
   }
   return "(no InputError)";
+}
+
+// `millsim ARGS` through the shell, its exit code, stdout and stderr (kept in d).
+struct CliResult {
+  int rc;
+  std::string out, err;
+};
+inline CliResult run_millsim(const TempDir& d, const std::string& args) {
+  const std::string cmd = std::string(MILLSIM_BINARY) + " " + args + " > " + d / "stdout.txt" + " 2> " + d / "stderr.txt";
+  const int status = std::system(cmd.c_str());
+  return CliResult{WEXITSTATUS(status), read_text(d / "stdout.txt"), read_text(d / "stderr.txt")};
 }
 
 }  // namespace millsim::test

@@ -11,16 +11,8 @@
 namespace millsim::test {
 namespace {
 
-struct Ran {
-  int rc;
-  std::string err;
-};
-
-Ran millsim_run(const TempDir& d, const std::string& args) {
-  const std::string cmd = std::string(MILLSIM_BINARY) + " run " + MILLSIM_SOURCE_DIR + "/scenes/lab-2d.toml " + args +
-                          " -o " + d / "out.h5" + " > /dev/null 2> " + d / "err.txt";
-  const int status = std::system(cmd.c_str());
-  return Ran{WEXITSTATUS(status), read_text(d / "err.txt")};
+CliResult millsim_run(const TempDir& d, const std::string& args) {
+  return run_millsim(d, "run " + std::string(MILLSIM_SOURCE_DIR) + "/scenes/lab-2d.toml " + args + " -o " + d / "out.h5");
 }
 
 TEST(RunLimits, AbsurdNumbersAreRefusedBeforeTheRun) {
@@ -33,7 +25,7 @@ TEST(RunLimits, AbsurdNumbersAreRefusedBeforeTheRun) {
       {"--set instrumented.1.name='\"disk_1\"'", "millsim: error: --set instrumented.1.name: \"disk_1\" names another [[instrumented]] body"},
   };
   for (const auto& [args, first] : rows) {
-    const Ran r = millsim_run(d, args);
+    const CliResult r = millsim_run(d, args);
     EXPECT_EQ(r.rc, 2) << args;
     EXPECT_EQ(r.err.rfind(first, 0), 0u) << args << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": one line\n" << r.err;
@@ -44,7 +36,7 @@ TEST(RunLimits, AbsurdNumbersAreRefusedBeforeTheRun) {
 
 TEST(RunLimits, TheEstimateComesFirst) {
   TempDir d;
-  const Ran r = millsim_run(d, "--duration 0.2 --set simulation.settle_time=0.1");
+  const CliResult r = millsim_run(d, "--duration 0.2 --set simulation.settle_time=0.1");
   ASSERT_EQ(r.rc, 0) << r.err;
   // 0.3 s at dt = 3.374e-4 s: 890 whole steps (the settle rounded up to whole steps).
   EXPECT_EQ(r.err.rfind("millsim run: estimate: 890 steps, ", 0), 0u) << r.err;

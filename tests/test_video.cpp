@@ -35,6 +35,8 @@ constexpr std::uint8_t kGrey = 128;
 using millsim::test::error_of;
 using millsim::test::read_text;
 using millsim::test::TempDir;
+using millsim::test::CliResult;
+using millsim::test::run_millsim;
 
 // Disc centre in frame k: 2 px a frame to the right, off the pixel grid.
 std::array<double, 2> truth(int k) { return {30.3 + 2 * k, 60.4}; }
@@ -83,16 +85,6 @@ Clip read_clip(const std::string& path) {
 }
 
 
-struct CliResult {
-  int rc;
-  std::string out, err;
-};
-
-CliResult run_millsim(const TempDir& d, const std::string& args) {
-  const std::string cmd = std::string(MILLSIM_BINARY) + " " + args + " > " + d / "stdout.txt" + " 2> " + d / "stderr.txt";
-  const int status = std::system(cmd.c_str());
-  return CliResult{WEXITSTATUS(status), read_text(d / "stdout.txt"), read_text(d / "stderr.txt")};
-}
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
