@@ -36,8 +36,7 @@ TEST(HealthWatch, EscapesAndDeepOverlapsEndTheRunWithoutAFile) {
     EXPECT_NE(r.err.find(what), std::string::npos) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("; no output written"), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    for (const auto& e : std::filesystem::directory_iterator(d.path))
-      EXPECT_EQ(e.path().filename().string().rfind("out.", 0), std::string::npos) << args << ": left " << e.path();
+    EXPECT_EQ(left_with_prefix(d, "out."), "") << args;
   }
 }
 

@@ -49,6 +49,13 @@ inline std::string error_of(const std::function<void()>& f) {
   return "(no InputError)";
 }
 
+// The first file in d whose name starts with prefix ("" when none): what a refused run must not leave.
+inline std::string left_with_prefix(const TempDir& d, const std::string& prefix) {
+  for (const auto& e : std::filesystem::directory_iterator(d.path))
+    if (e.path().filename().string().rfind(prefix, 0) == 0) return e.path().string();
+  return "";
+}
+
 // `millsim ARGS` through the shell, its exit code, stdout and stderr (kept in d).
 struct CliResult {
   int rc;

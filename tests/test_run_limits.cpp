@@ -29,8 +29,7 @@ TEST(RunLimits, AbsurdNumbersAreRefusedBeforeTheRun) {
     EXPECT_EQ(r.rc, 2) << args;
     EXPECT_EQ(r.err.rfind(first, 0), 0u) << args << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": one line\n" << r.err;
-    for (const auto& e : std::filesystem::directory_iterator(d.path))
-      EXPECT_EQ(e.path().filename().string().rfind("out.h5", 0), std::string::npos) << args << ": left " << e.path();
+    EXPECT_EQ(left_with_prefix(d, "out.h5"), "") << args;
   }
 }
 

@@ -73,11 +73,6 @@ TEST(SceneKeys, InteractionsBySelectorMaterialPairOrAll) {
   EXPECT_EQ(r.rfind("--set interactions.1.friction:", 0), 0u) << r;
 }
 
-}  // namespace
-}  // namespace millsim::test
-
-namespace millsim::test {
-namespace {
 
 TEST(MeasureWindow, FromOrAfterRevolutionsWithTheRampCounted) {
   const MillModel d = load_scene(lab2d);
@@ -92,11 +87,6 @@ TEST(MeasureWindow, FromOrAfterRevolutionsWithTheRampCounted) {
   EXPECT_EQ(e.rfind("--set measure.after_revolutions: give either from or after_revolutions", 0), 0u) << e;
 }
 
-}  // namespace
-}  // namespace millsim::test
-
-namespace millsim::test {
-namespace {
 
 TEST(MeasureWindow, RunPrintsTheWindowsPowerAndMeasureWarnsOnAShortOne) {
   TempDir d;
