@@ -48,16 +48,26 @@ add_library(millsim_render OBJECT ${MILLSIM_RENDER_SOURCES} ${CMAKE_SOURCE_DIR}/
 target_include_directories(millsim_render PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(millsim_render PUBLIC millsim_analysis PkgConfig::OSMESA PRIVATE PkgConfig::TOMLPP)
 
+# Sweeps and calibration (docs/sweep-format.md): an SQLite catalogue, local worker processes or
+# MPI ranks, surrogate search with NLopt. Reads measure JSON through the analysis library.
+find_package(SQLite3 REQUIRED)
+find_package(MPI REQUIRED COMPONENTS C)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+file(GLOB MILLSIM_SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sweep/*.cpp)
+add_library(millsim_sweep OBJECT ${MILLSIM_SWEEP_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/empty.cpp)
+target_include_directories(millsim_sweep PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(millsim_sweep PUBLIC millsim_analysis SQLite::SQLite3 MPI::MPI_C PkgConfig::NLOPT PRIVATE PkgConfig::TOMLPP)
+
 file(GLOB MILLSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)
 add_executable(millsim ${MILLSIM_APP_SOURCES})
-target_link_libraries(millsim PRIVATE millsim_render millsim_analysis millsim_core PkgConfig::TOMLPP)
+target_link_libraries(millsim PRIVATE millsim_sweep millsim_render millsim_analysis millsim_core PkgConfig::TOMLPP)
 
 enable_testing()
 find_package(GTest REQUIRED)
 file(GLOB MILLSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(millsim_tests ${MILLSIM_TEST_SOURCES})
 target_include_directories(millsim_tests PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(millsim_tests PRIVATE millsim_render millsim_analysis millsim_core GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES} PkgConfig::TOMLPP)
+target_link_libraries(millsim_tests PRIVATE millsim_sweep millsim_render millsim_analysis millsim_core GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES} PkgConfig::TOMLPP)
 target_compile_definitions(millsim_tests PRIVATE MILLSIM_BINARY="$<TARGET_FILE:millsim>")
 add_dependencies(millsim_tests millsim)
 include(GoogleTest)
