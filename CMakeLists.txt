@@ -56,6 +56,8 @@ pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 file(GLOB MILLSIM_SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sweep/*.cpp)
 add_library(millsim_sweep OBJECT ${MILLSIM_SWEEP_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/empty.cpp)
 target_include_directories(millsim_sweep PUBLIC ${CMAKE_SOURCE_DIR})
+# The C API only: mpi.h would otherwise pull in the deprecated C++ bindings.
+target_compile_definitions(millsim_sweep PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 target_link_libraries(millsim_sweep PUBLIC millsim_analysis SQLite::SQLite3 MPI::MPI_C PkgConfig::NLOPT PRIVATE PkgConfig::TOMLPP)
 
 file(GLOB MILLSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)

@@ -149,6 +149,11 @@ TableReader TableReader::table(const std::string& key) const {
   return TableReader(t, path(key) + ".", ctx_);
 }
 
+const toml::node* TableReader::raw(const std::string& key) const {
+  ctx_->used.insert(path(key));
+  return t_->get(key);
+}
+
 std::vector<TableReader> TableReader::tables(const std::string& key) const {
   ctx_->used.insert(path(key));
   std::vector<TableReader> out;

@@ -14,6 +14,7 @@
 namespace toml {
 inline namespace v3 {
 class table;
+class node;
 }
 }  // namespace toml
 
@@ -40,6 +41,8 @@ class TableReader {
   Mat3 mat3(const std::string& key) const;  // [[a,b,c],[d,e,f],[g,h,i]], no default
   std::vector<std::string> strings(const std::string& key) const;
 
+  // The node itself (marked read), for callers with their own value shapes; null if absent.
+  const toml::node* raw(const std::string& key) const;
   TableReader table(const std::string& key) const;               // created empty if absent
   std::vector<TableReader> tables(const std::string& key) const; // an array of tables, may be empty
 

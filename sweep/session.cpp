@@ -1,0 +1,90 @@
+#include "sweep/session.hpp"
+
+#include <filesystem>
+#include <thread>
+
+namespace millsim::sweep {
+
+Session::Session(const World& w, SweepPlan plan, const SessionOptions& o, const std::string& kind,
+                 const std::atomic<bool>* stop)
+    : w_(w), plan_(std::move(plan)), opt_(o), stop_(stop) {
+  opt_.dir = std::filesystem::absolute(o.dir).lexically_normal().string();
+  plan_.scene = std::filesystem::absolute(plan_.scene).lexically_normal().string();
+  target_ = load_target(plan_);
+  int local = o.workers;
+  if (local < 0) local = w.mpi && w.size > 1 ? 0 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (local == 0 && !(w.mpi && w.size > 1)) local = 1;
+  sched_ = std::make_unique<Scheduler>(w, local, stop, o.quiet);
+  cat_ = std::make_unique<Catalogue>(opt_.dir, plan_, kind);
+}
+
+RunRow Session::row_of(const JobResult& r) const {
+  RunRow row;
+  row.run = r.run;
+  row.status = r.status;
+  row.error = r.error;
+  row.scene_hash = r.scene_hash;
+  row.wall_s = r.wall_s;
+  row.measure = r.measure;
+  if (r.status == "done" && target_) {
+    try {
+      row.verdict = verdict(*target_, r.measure);
+    } catch (const std::exception& e) {
+      row.status = "failed";
+      row.error = std::string("verdict: ") + e.what();
+    }
+  }
+  return row;
+}
+
+Counts Session::run_points(const std::vector<Point>& points, const std::string& origin) {
+  cat_->add_points(plan_, points, origin);
+  std::vector<JobSpec> todo;
+  Counts c;
+  for (const RunRow& r : cat_->runs()) {
+    ++c.total;
+    if (r.status == "done") {
+      ++c.done;
+      continue;
+    }
+    if (r.status == "failed" && !opt_.retry_failed) {
+      ++c.failed;
+      continue;
+    }
+    if (r.status != "failed") {
+      // A sweep killed after a run's result was renamed complete but before the row
+      // said so: the run counts, it is not repeated.
+      const nlohmann::json left = read_result_file(opt_.dir, r.run);
+      if (!left.is_null() && (left["status"] == "done" || left["status"] == "failed")) {
+        const RunRow row = row_of(result_from_json(left));
+        cat_->record(row);
+        ++(row.status == "done" ? c.done : c.failed);
+        continue;
+      }
+    }
+    JobSpec j;
+    j.run = r.run;
+    j.dir = opt_.dir;
+    j.scene = plan_.scene;
+    j.overrides = r.overrides;
+    j.measure = plan_.measure;
+    j.keep = plan_.keep;
+    todo.push_back(std::move(j));
+  }
+  if (todo.empty() || stopped()) return c;
+  Counts base = c;
+  sched_->run(
+      todo, base, [&](const JobSpec& j, const std::string& who) { cat_->mark_running(j.run, who, now_iso8601()); },
+      [&](const JobResult& r) {
+        if (r.status == "interrupted") {
+          cat_->mark_pending(r.run);
+          return;
+        }
+        const RunRow row = row_of(r);
+        cat_->record(row);
+        ++(row.status == "done" ? c.done : c.failed);
+      });
+  return c;
+}
+
+}  // namespace millsim::sweep
