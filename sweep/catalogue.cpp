@@ -117,6 +117,7 @@ Catalogue::Catalogue(const std::string& dir, const SweepPlan& plan, const std::s
   set_meta("format", kFormat);
   set_meta("kind", kind);
   set_meta("plan", plan.canonical);
+  set_meta("target", plan.measure.target);  // resolved, so reports read it from anywhere
   nlohmann::json keys = nlohmann::json::array();
   for (const auto& f : plan.factors) keys.push_back(f.key);
   set_meta("factor_keys", keys);
@@ -245,7 +246,7 @@ void Catalogue::mark_pending(std::int64_t run) {
 
 void Catalogue::record(const RunRow& r) {
   Stmt s(db_, "UPDATE runs SET status = ?, scene_hash = ?, wall_s = ?, error = ?, measure = ?, verdict = ?, "
-              "model_order = ?, overlaps = ?, objective = ? WHERE run = ?");
+              "model_order = ?, overlaps = ?, objective = ?, worker = COALESCE(?, worker) WHERE run = ?");
   s.bind(1, r.status).bind(2, r.scene_hash).bind(3, r.wall_s);
   if (r.error.empty()) s.bind_null(4); else s.bind(4, r.error);
   if (r.measure.is_null()) s.bind_null(5); else s.bind(5, r.measure.dump());
@@ -257,7 +258,8 @@ void Catalogue::record(const RunRow& r) {
     s.bind(8, r.verdict.value("overlaps", std::int64_t{0}));
     s.bind(9, r.verdict.value("objective", 0.0));
   }
-  s.bind(10, r.run).step();
+  if (r.worker.empty()) s.bind_null(10); else s.bind(10, r.worker);
+  s.bind(11, r.run).step();
 }
 
 }  // namespace millsim::sweep

@@ -186,6 +186,11 @@ JobResult execute(const JobSpec& job, const std::string& worker, const std::atom
   // An earlier attempt's leftovers (a killed sweep, --retry-failed) must not be read as this one's.
   std::error_code ec;
   for (const char* ext : {".json", ".h5", ".xmf", ".measure.json", ".log"}) fs::remove(dir / (stem + ext), ec);
+  // Only this job writes this run's files (the session holds the directory's lock), so
+  // a temporary left here is a killed attempt's, whatever its pid says now.
+  const std::string tmp_prefix = fs::path(stem).filename().string() + ".h5.tmp-";
+  for (fs::directory_iterator it(dir / "runs", ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().filename().string().rfind(tmp_prefix, 0) == 0) fs::remove(it->path(), ec);
   auto finish = [&](std::string status, std::string error) {
     r.status = std::move(status);
     r.error = std::move(error);

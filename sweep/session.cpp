@@ -1,7 +1,13 @@
 #include "sweep/session.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <thread>
+
+#include "core/error.hpp"
 
 namespace millsim::sweep {
 
@@ -15,7 +21,18 @@ Session::Session(const World& w, SweepPlan plan, const SessionOptions& o, const 
   if (local < 0) local = w.mpi && w.size > 1 ? 0 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (local == 0 && !(w.mpi && w.size > 1)) local = 1;
   sched_ = std::make_unique<Scheduler>(w, local, stop, o.quiet);
+  std::filesystem::create_directories(opt_.dir);
+  // Two sweeps in one directory would run the same runs and race on the catalogue.
+  const std::string lock = opt_.dir + "/sweep.lock";
+  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0) throw InputError(lock + ": cannot open");
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0)
+    throw InputError(opt_.dir + ": another sweep or calibration is working in this directory");
   cat_ = std::make_unique<Catalogue>(opt_.dir, plan_, kind);
+}
+
+Session::~Session() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
 RunRow Session::row_of(const JobResult& r) const {
@@ -25,6 +42,7 @@ RunRow Session::row_of(const JobResult& r) const {
   row.error = r.error;
   row.scene_hash = r.scene_hash;
   row.wall_s = r.wall_s;
+  row.worker = r.worker;
   row.measure = r.measure;
   if (r.status == "done" && target_) {
     try {

@@ -25,6 +25,9 @@ class Session {
   // Rank 0 only. Reads nothing but what the plan names; throws InputError before any run.
   Session(const World& w, SweepPlan plan, const SessionOptions& o, const std::string& kind,
           const std::atomic<bool>* stop);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
   // Adds the points (and their seeds' runs) and runs every run not finished yet.
   Counts run_points(const std::vector<Point>& points, const std::string& origin);
   Catalogue& catalogue() { return *cat_; }
@@ -42,6 +45,7 @@ class Session {
   std::unique_ptr<Catalogue> cat_;
   std::unique_ptr<Scheduler> sched_;
   const std::atomic<bool>* stop_;
+  int lock_fd_ = -1;
 };
 
 }  // namespace millsim::sweep

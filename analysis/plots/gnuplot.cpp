@@ -91,6 +91,34 @@ void line_plot(const std::string& png, const std::string& title, const std::stri
   run(sc, script, png);
 }
 
+void error_plot(const std::string& png, const std::string& title, const std::string& xlabel,
+                const std::string& ylabel, const std::vector<ErrorPoints>& series, const Band* band, bool log_x) {
+  Scratch sc;
+  std::string script = "set title " + quote(title) + " noenhanced\nset xlabel " + quote(xlabel) +
+                       " noenhanced\nset ylabel " + quote(ylabel) + " noenhanced\nset grid\nset key outside bottom center horizontal\nset offsets graph 0.05, graph 0.05, 0, 0\n";
+  if (log_x) script += "set logscale x\n";
+  const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
+  if (band) {
+    script += "set object 1 rect from graph 0, first " + std::to_string(band->lo) + " to graph 1, first " +
+              std::to_string(band->hi) + " fc rgb '#808080' fs transparent solid 0.2 noborder behind\n";
+    script += "set arrow 1 from graph 0, first " + std::to_string(band->value) + " to graph 1, first " +
+              std::to_string(band->value) + " nohead dt 2 lw 2 lc rgb '#404040'\n";
+  }
+  script += "plot ";
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const fs::path data = sc.dir / ("e" + std::to_string(k) + ".dat");
+    std::ofstream d(data);
+    d.precision(10);
+    const ErrorPoints& e = series[k];
+    for (std::size_t i = 0; i < e.x.size(); ++i) d << e.x[i] << " " << e.y[i] << " " << e.lo[i] << " " << e.hi[i] << "\n";
+    script += (k ? ", " : "") + quote(data.string()) + " using 1:2:3:4 with yerrorbars pt 7 ps 0.8 lc rgb '" +
+              colours[k % 5] + "' title " + quote(e.title) + " noenhanced";
+  }
+  if (band) script += ", keyentry with lines dt 2 lw 2 lc rgb '#404040' title " + quote(band->title) + " noenhanced";
+  script += "\n";
+  run(sc, script, png);
+}
+
 void heat_map(const std::string& png, const std::string& title, const std::string& cblabel, const Grid& g,
               double circle_radius) {
   Scratch sc;

@@ -25,6 +25,20 @@ Curve cdf_curve(std::vector<double> sample, const std::string& title);
 void line_plot(const std::string& png, const std::string& title, const std::string& xlabel, const std::string& ylabel,
                const std::vector<Curve>& curves, const std::vector<Marker>& markers = {});
 
+// Points with vertical 95 % intervals against one variable (a factor of a sweep),
+// and an optional horizontal band (a target's value and interval).
+struct ErrorPoints {
+  std::string title;
+  std::vector<double> x, y, lo, hi;
+};
+struct Band {
+  double value, lo, hi;
+  std::string title;
+};
+void error_plot(const std::string& png, const std::string& title, const std::string& xlabel,
+                const std::string& ylabel, const std::vector<ErrorPoints>& series, const Band* band = nullptr,
+                bool log_x = false);
+
 struct Grid {
   int nx = 0, ny = 0;
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
