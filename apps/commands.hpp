@@ -15,4 +15,5 @@ void add_render_command(CLI::App& app);
 void add_track_validate_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_sweep_report_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
 }  // namespace millsim::apps

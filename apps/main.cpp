@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   millsim::apps::add_track_validate_command(app);
   millsim::apps::add_sweep_command(app);
   millsim::apps::add_sweep_report_command(app);
+  millsim::apps::add_calibrate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,175 @@
+#include "sweep/calibrate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "core/error.hpp"
+#include "sweep/surrogate.hpp"
+
+namespace millsim::sweep {
+namespace {
+
+constexpr double kZ95 = 1.959963984540054;
+
+double half_sd(const Moment& m) { return (m.hi - m.lo) / (2 * kZ95); }
+
+}  // namespace
+
+std::vector<PointScore> score_points(Session& s) {
+  const Target& t = *s.target();
+  std::map<std::int64_t, std::vector<const RunRow*>> by_point;
+  const std::vector<RunRow> runs = s.catalogue().runs();
+  for (const RunRow& r : runs) by_point[r.point];
+  for (const RunRow& r : runs)
+    if (r.status == "done") by_point[r.point].push_back(&r);
+  std::vector<PointScore> out;
+  for (const auto& [id, done] : by_point) {
+    PointScore p;
+    p.point = id;
+    p.runs_done = static_cast<int>(done.size());
+    if (done.empty()) {
+      out.push_back(p);
+      continue;
+    }
+    double J = 0;
+    p.model_order_min = 8;
+    p.overlaps_min = 8;
+    for (const RunRow* r : done) {
+      p.model_order_min = std::min(p.model_order_min, r->verdict.value("model_order", 0));
+      p.overlaps_min = std::min(p.overlaps_min, r->verdict.value("overlaps", 0));
+    }
+    for (const std::string& m : t.measurands) {
+      const Moment tm = moment(t.set.summary, m);
+      double mean = 0, lo = 1e300, hi = -1e300;
+      std::vector<double> v;
+      for (const RunRow* r : done) {
+        const Moment rm = moment(r->measure, m);
+        v.push_back(rm.value);
+        mean += rm.value / done.size();
+        lo = std::min(lo, rm.lo);
+        hi = std::max(hi, rm.hi);
+      }
+      double var_mean;
+      double seed_sd = NAN;
+      if (v.size() >= 2) {
+        double ss = 0;
+        for (double x : v) ss += (x - mean) * (x - mean);
+        seed_sd = std::sqrt(ss / (v.size() - 1));
+        var_mean = seed_sd * seed_sd / v.size();
+      } else {
+        // One seed: the run's own interval stands for the seed-to-seed spread (for runs
+        // long against the charge's correlation time the two agree).
+        var_mean = std::pow(half_sd(moment(done.front()->measure, m)), 2);
+      }
+      const double ts = half_sd(tm);
+      const double d = mean - tm.value;
+      J += d * d / (ts * ts + var_mean);
+      p.moments[m] = {{"mean", mean},      {"lo", lo},         {"hi", hi},           {"seed_sd", seed_sd},
+                      {"target", tm.value}, {"target_lo", tm.lo}, {"target_hi", tm.hi},
+                      {"overlap", lo <= tm.hi && tm.lo <= hi}};
+    }
+    p.objective = J;
+    out.push_back(p);
+  }
+  return out;
+}
+
+nlohmann::json calibrate(Session& s, const CalibrateOptions& o) {
+  const SweepPlan& plan = s.plan();
+  const std::size_t d = plan.factors.size();
+  const int seeds = static_cast<int>(plan.seeds.size());
+  const std::vector<Point> start = design_points(plan);
+  if (static_cast<int>(start.size()) * seeds > o.budget)
+    throw InputError(plan.source + ": design.points: the start (" + std::to_string(start.size() * seeds) +
+                     " runs) exceeds --budget " + std::to_string(o.budget));
+  nlohmann::json trace = nlohmann::json::array();
+  s.run_points(start, "design");
+  int batch = 0;
+  while (!s.stopped()) {
+    const int total = static_cast<int>(s.catalogue().runs().size());
+    const int room = (o.budget - total) / seeds;
+    if (room <= 0) break;
+    std::map<std::int64_t, PointRow> pts;
+    for (auto& p : s.catalogue().points()) pts[p.point] = p;
+    const std::vector<PointScore> scores = score_points(s);
+    double worst = 0;
+    for (const auto& sc : scores)
+      if (std::isfinite(sc.objective)) worst = std::max(worst, sc.objective);
+    std::vector<Eigen::VectorXd> xs;
+    std::vector<double> ys;
+    for (const auto& sc : scores) {
+      const PointRow& p = pts.at(sc.point);
+      Eigen::VectorXd x(d);
+      for (std::size_t k = 0; k < d; ++k) x[k] = p.unit[k];
+      // A point whose every run failed is as bad as the worst seen, so the search leaves it.
+      const double J = sc.runs_done > 0 ? sc.objective : worst;
+      if (!std::isfinite(J)) continue;
+      xs.push_back(x);
+      ys.push_back(std::log1p(J));  // chi-square-like objectives span decades; the log keeps the GP stationary
+    }
+    if (xs.size() < 2) break;
+    Eigen::MatrixXd X(xs.size(), d);
+    Eigen::VectorXd Y(xs.size());
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      X.row(i) = xs[i].transpose();
+      Y[i] = ys[i];
+    }
+    const GpFit fit = fit_gp(X, Y, Eigen::VectorXd(), o.seed + 7919 * batch);
+    const int q = std::max(1, std::min(room, s.scheduler().slots()));
+    const std::vector<Eigen::VectorXd> next = propose_batch(fit, q, o.seed + 104729 * batch);
+    if (next.empty()) break;
+    std::vector<Point> add;
+    for (const auto& u : next) add.push_back(point_at(plan, std::vector<double>(u.data(), u.data() + d)));
+    s.run_points(add, "proposed");
+    ++batch;
+  }
+
+  // The summary: every point scored, the best first.
+  std::vector<PointScore> scores = score_points(s);
+  std::map<std::int64_t, PointRow> pts;
+  for (auto& p : s.catalogue().points()) pts[p.point] = p;
+  std::vector<PointScore> ranked;
+  for (const auto& sc : scores)
+    if (std::isfinite(sc.objective)) ranked.push_back(sc);
+  std::stable_sort(ranked.begin(), ranked.end(), [](const PointScore& a, const PointScore& b) { return a.objective < b.objective; });
+  nlohmann::json best = nlohmann::json::array();
+  for (std::size_t i = 0; i < std::min<std::size_t>(5, ranked.size()); ++i) {
+    const PointScore& sc = ranked[i];
+    nlohmann::json f = nlohmann::json::object();
+    for (std::size_t k = 0; k < d; ++k) f[plan.factors[k].key] = pts.at(sc.point).values[k];
+    best.push_back({{"point", sc.point}, {"origin", pts.at(sc.point).origin}, {"factors", f}, {"objective", sc.objective},
+                    {"runs", sc.runs_done}, {"model_order", sc.model_order_min}, {"overlaps", sc.overlaps_min},
+                    {"measurands", sc.moments}});
+  }
+  // The thesis's Fig. 5-1 over runs: valid for the first k measurands, and for any k.
+  std::vector<int> leading(8, 0), any(8, 0);
+  int used = 0;
+  for (const RunRow& r : s.catalogue().runs()) {
+    ++used;
+    if (r.verdict.is_null()) continue;
+    for (int k = 1; k <= 8; ++k) {
+      leading[k - 1] += r.verdict["model_order"].get<int>() >= k;
+      any[k - 1] += r.verdict["overlaps"].get<int>() >= k;
+    }
+  }
+  // Best objective against runs spent, in the order the runs were catalogued.
+  double running_best = INFINITY;
+  std::map<std::int64_t, double> J;
+  for (const auto& sc : scores) J[sc.point] = sc.objective;
+  std::map<std::int64_t, int> last_run;
+  int n = 0;
+  for (const RunRow& r : s.catalogue().runs()) last_run[r.point] = ++n;
+  std::vector<std::pair<int, double>> at;
+  for (const auto& [p, k] : last_run) at.push_back({k, J[p]});
+  std::sort(at.begin(), at.end());
+  for (const auto& [k, j] : at) {
+    if (std::isfinite(j)) running_best = std::min(running_best, j);
+    trace.push_back({k, std::isfinite(running_best) ? nlohmann::json(running_best) : nlohmann::json()});
+  }
+  return {{"target", s.target()->spec},  {"measurands", s.target()->measurands}, {"budget", o.budget},
+          {"runs", used},                 {"points", scores.size()},               {"best", best},
+          {"valid_runs_leading", leading}, {"valid_runs_any", any},                {"best_objective_by_runs", trace}};
+}
+
+}  // namespace millsim::sweep
