@@ -12,8 +12,8 @@
 #include "contact/contact_law.hpp"
 #include "contact/registry.hpp"
 #include "core/error.hpp"
-#include "geometry/mesh_loader.hpp"
 #include "model/compile_model.hpp"
+#include "scene/mill_parts.hpp"
 #include "scene/start_file.hpp"
 #include "scene/table_reader.hpp"
 
@@ -92,14 +92,6 @@ InstrumentSpec read_instruments(const TableReader& t) {
     spec.camera = s;
   }
   return spec;
-}
-
-// Rotates a mesh given with its mill axis along x or y so that the axis is z.
-void to_mill_frame(TriangleMesh& mesh, const std::string& axis, const Vec3& offset, double scale) {
-  Mat3 R = Mat3::Identity();
-  if (axis == "x") R << 0, 1, 0, 0, 0, 1, 1, 0, 0;  // x -> z, y -> x, z -> y
-  if (axis == "y") R << 0, 0, 1, 1, 0, 0, 0, 1, 0;  // y -> z, z -> x, x -> y
-  for (auto& v : mesh.vertices) v = R * (v - offset * scale);
 }
 
 // "read by the rolling models 'constant', 'cdt' only, but contact.rolling = "none"".
@@ -182,23 +174,8 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   m.placement.clearance = mill.number("clearance", 0.05);
   m.lifters = static_cast<int>(mill.integer("lifters", 12));
   if (m.lifters < 0) mill.fail("lifters", "must be >= 0");
-  const std::string axis = mill.string("axis", "z");
-  if (axis != "x" && axis != "y" && axis != "z") mill.fail("axis", "must be \"x\", \"y\" or \"z\"");
-  const double scale = mill.positive("scale", 1.0);
-  const Vec3 offset = mill.vec3("offset", Vec3::Zero());
-  const Vec3 interior(0, 0, 0.5 * m.mill_length);
-  for (const TableReader& p : mill.tables("parts")) {
-    MeshPart part;
-    part.name = p.string("name");
-    const std::string file = p.string("mesh");
-    const std::filesystem::path full = std::filesystem::path(file).is_absolute() ? std::filesystem::path(file) : base / file;
-    const std::string what = ctx.source + ": " + p.path("mesh");
-    part.mesh = load_mesh(full.string(), scale, what);
-    to_mill_frame(part.mesh, axis, offset, scale);
-    if (m.mill_radius > 0) validate_inward(part.mesh, interior, what);
-    part.material = mats.index(p.string("material"));
-    m.parts.push_back(std::move(part));
-  }
+  m.parts = read_mill_parts(mill, MillSize{m.mill_radius, m.mill_length, m.lifters}, base,
+                            [&mats](const std::string& name) { return mats.index(name); });
   m.pe_origin = Vec3(0, -m.mill_radius, 0);  // the lowest point of the shell
 
   const TableReader drive = top.table("drive");

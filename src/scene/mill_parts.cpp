@@ -1,0 +1,129 @@
+#include "scene/mill_parts.hpp"
+
+#include <optional>
+
+#include "core/error.hpp"
+#include "geometry/lifter_mill.hpp"
+#include "geometry/mesh_loader.hpp"
+
+namespace millsim {
+namespace {
+
+const char* const kProfileKeys[] = {"lifter_height", "lifter_base", "lifter_angle_deg", "segments",
+                                    "first_lifter_deg"};
+
+// Rotates a mesh given with its mill axis along x or y so that the axis is z.
+void to_mill_frame(TriangleMesh& mesh, const std::string& axis, const Vec3& offset, double scale) {
+  Mat3 R = Mat3::Identity();
+  if (axis == "x") R << 0, 1, 0, 0, 0, 1, 1, 0, 0;  // x -> z, y -> x, z -> y
+  if (axis == "y") R << 0, 0, 1, 1, 0, 0, 0, 1, 0;  // y -> z, z -> x, x -> y
+  for (auto& v : mesh.vertices) v = R * (v - offset * scale);
+}
+
+struct FileFrame {
+  std::string axis;
+  double scale = 1;
+  Vec3 offset = Vec3::Zero();
+};
+
+FileFrame read_file_frame(const TableReader& mill) {
+  FileFrame f;
+  f.axis = mill.string("axis", "z");
+  if (f.axis != "x" && f.axis != "y" && f.axis != "z") mill.fail("axis", "must be \"x\", \"y\" or \"z\"");
+  f.scale = mill.positive("scale", 1.0);
+  f.offset = mill.vec3("offset", Vec3::Zero());
+  return f;
+}
+
+// The generator names its parameter first ("lifter mill: lifter_height = ...");
+// the user wrote a scene key, so the error must name that key instead.
+[[noreturn]] void fail_as_scene_key(const TableReader& mill, const TableReader& profile, const InputError& e) {
+  std::string msg = e.what();
+  const std::string lead = "lifter mill: ";
+  if (msg.rfind(lead, 0) == 0) msg.erase(0, lead.size());
+  for (auto at = msg.find("inner_radius"); at != std::string::npos; at = msg.find("inner_radius", at))
+    msg.replace(at, 12, "mill.radius");
+  const std::string param = msg.substr(0, msg.find_first_of(" :="));
+  for (const char* key : kProfileKeys)
+    if (param == key) profile.fail(key, msg);
+  if (param == "lifters") mill.fail("lifters", msg);
+  mill.fail("profile", msg);
+}
+
+MillParts generate(const TableReader& mill, const MillSize& size, const std::string& part_key) {
+  const std::string why = "must be > 0 for a generated part (" + part_key + ")";
+  if (!(size.radius > 0)) mill.fail("radius", why);
+  if (!(size.length > 0)) mill.fail("length", why);
+  const TableReader profile = mill.table("profile");
+  LifterMillParams p;
+  p.inner_radius = size.radius;
+  p.length = size.length;
+  p.lifters = size.lifters;
+  p.lifter_height = profile.number("lifter_height", p.lifter_height);
+  p.lifter_base = profile.number("lifter_base", p.lifter_base);
+  p.lifter_angle_deg = profile.number("lifter_angle_deg", p.lifter_angle_deg);
+  const std::int64_t segments = profile.integer("segments", p.segments);
+  // Checked before the int cast; past this, facets are finer than any body can feel.
+  if (segments > 100000) profile.fail("segments", "must be at most 100000 (got " + std::to_string(segments) + ")");
+  p.segments = static_cast<int>(segments);
+  p.first_lifter_deg = profile.number("first_lifter_deg", p.first_lifter_deg);
+  try {
+    return make_lifter_mill(p);
+  } catch (const InputError& e) {
+    fail_as_scene_key(mill, profile, e);
+  }
+}
+
+}  // namespace
+
+std::vector<MeshPart> read_mill_parts(const TableReader& mill, const MillSize& size, const std::filesystem::path& base,
+                                      const std::function<int(const std::string&)>& material) {
+  const SceneContext& ctx = mill.context();
+  const Vec3 interior(0, 0, 0.5 * size.length);
+  std::optional<FileFrame> frame;    // read at the first mesh file
+  std::optional<MillParts> made;     // generated once, at the first generated part
+  std::vector<MeshPart> parts;
+  for (const TableReader& p : mill.tables("parts")) {
+    MeshPart part;
+    part.name = p.string("name");
+    const bool has_mesh = p.has("mesh"), has_generate = p.has("generate");
+    if (has_mesh && has_generate) p.fail("generate", "give either mesh or generate, not both");
+    if (!has_mesh && !has_generate)
+      p.fail("mesh", "missing (give a mesh file, or generate = \"shell\", \"back\" or \"front\")");
+    std::string what;
+    if (has_mesh) {
+      if (!frame) frame = read_file_frame(mill);
+      const std::string file = p.string("mesh");
+      const std::filesystem::path full =
+          std::filesystem::path(file).is_absolute() ? std::filesystem::path(file) : base / file;
+      what = ctx.source + ": " + p.path("mesh");
+      part.mesh = load_mesh(full.string(), frame->scale, what);
+      to_mill_frame(part.mesh, frame->axis, frame->offset, frame->scale);
+    } else {
+      const std::string kind = p.string("generate");
+      if (kind != "shell" && kind != "back" && kind != "front")
+        p.fail("generate", "must be \"shell\", \"back\" or \"front\" (got \"" + kind + "\")");
+      if (!made) made = generate(mill, size, p.path("generate"));
+      // Already in the mill frame: axis, scale and offset describe mesh files only.
+      part.mesh = kind == "shell" ? made->shell : kind == "back" ? made->back : made->front;
+      what = ctx.source + ": " + p.path("generate");
+    }
+    if (size.radius > 0) validate_inward(part.mesh, interior, what);
+    part.material = material(p.string("material"));
+    parts.push_back(std::move(part));
+  }
+  // Keys no part reads would otherwise pass as if they shaped the mill (any
+  // other key in the table is left to the unknown-key check).
+  if (!made && mill.has("profile")) {
+    const TableReader profile = mill.table("profile");
+    for (const char* key : kProfileKeys)
+      if (profile.has(key)) profile.fail(key, "has no effect: no [[mill.parts]] part is generated");
+  }
+  if (!frame)
+    for (const char* key : {"axis", "scale", "offset"})
+      if (mill.has(key))
+        mill.fail(key, "has no effect: no [[mill.parts]] part is a mesh file (generated parts are in the mill frame)");
+  return parts;
+}
+
+}  // namespace millsim
