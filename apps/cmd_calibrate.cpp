@@ -73,6 +73,10 @@ int calibrate_main(const CalibrateArgs& a) {
     if (plan.design.kind != sweep::DesignKind::Sobol && plan.design.kind != sweep::DesignKind::Lhs)
       throw InputError(a.plan + ": design.kind: calibrate starts from a \"sobol\" or \"lhs\" design");
     if (a.budget < 2) throw InputError("--budget " + std::to_string(a.budget) + ": must be at least 2 runs");
+    const std::size_t start = sweep::design_points(plan).size() * plan.seeds.size();
+    if (static_cast<int>(start) > a.budget)
+      throw InputError(a.plan + ": design.points: the start (" + std::to_string(start) + " runs) exceeds --budget " +
+                       std::to_string(a.budget));
     sweep::SessionOptions so{a.out, a.workers, false, a.quiet};
     s = std::make_unique<sweep::Session>(w, std::move(plan), so, "calibration", &g_stop);
   } catch (...) {

@@ -85,7 +85,6 @@ nlohmann::json calibrate(Session& s, const CalibrateOptions& o) {
                      " runs) exceeds --budget " + std::to_string(o.budget));
   nlohmann::json trace = nlohmann::json::array();
   s.run_points(start, "design");
-  int batch = 0;
   while (!s.stopped()) {
     const int total = static_cast<int>(s.catalogue().runs().size());
     const int room = (o.budget - total) / seeds;
@@ -115,14 +114,16 @@ nlohmann::json calibrate(Session& s, const CalibrateOptions& o) {
       X.row(i) = xs[i].transpose();
       Y[i] = ys[i];
     }
-    const GpFit fit = fit_gp(X, Y, Eigen::VectorXd(), o.seed + 7919 * batch);
+    // Seeded by how far the search is, not by this process's loop count, so a resumed
+    // calibration proposes what an uninterrupted one would have.
+    const std::uint64_t stage = pts.size();
+    const GpFit fit = fit_gp(X, Y, Eigen::VectorXd(), o.seed + 7919 * stage);
     const int q = std::max(1, std::min(room, s.scheduler().slots()));
-    const std::vector<Eigen::VectorXd> next = propose_batch(fit, q, o.seed + 104729 * batch);
+    const std::vector<Eigen::VectorXd> next = propose_batch(fit, q, o.seed + 104729 * stage);
     if (next.empty()) break;
     std::vector<Point> add;
     for (const auto& u : next) add.push_back(point_at(plan, std::vector<double>(u.data(), u.data() + d)));
     s.run_points(add, "proposed");
-    ++batch;
   }
 
   // The summary: every point scored, the best first.

@@ -88,7 +88,9 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& cwd, const 
   argv.push_back(nullptr);
   for (auto& e : env_store) envp.push_back(e.data());
   envp.push_back(nullptr);
-  const std::string exe = args.front();
+  // The running image, even when a rebuild has replaced the file since the sweep started:
+  // a sweep's runs all come from one binary.
+  const std::string exe = "/proc/self/exe";
   const int fd = ::open((fs::path(cwd) / log).c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (append ? O_APPEND : O_TRUNC), 0644);
   if (fd < 0) throw std::runtime_error(cwd + "/" + log + ": cannot write");
   const pid_t parent = ::getpid();

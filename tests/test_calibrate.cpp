@@ -1,0 +1,119 @@
+// millsim calibrate: a target made by millsim itself at known parameters is met
+// within its intervals by a 40-run search; a calibration grown in two steps is the
+// one made in one; bad calibrations are refused (docs/calibration.md).
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <nlohmann/json.hpp>
+
+#include "sweep/scene_hash.hpp"
+#include "test_io.hpp"
+
+namespace millsim::test {
+namespace {
+
+const std::string kScene = std::string(MILLSIM_SOURCE_DIR) + "/scenes/lab-2d.toml";
+
+std::string plan(const std::string& sets, int start_points) {
+  return "scene = \"" + kScene + "\"\nset = [" + sets + "]\nseeds = 1\n" +
+         "[[factors]]\nkey = \"interactions.*.friction\"\nrange = [0.1, 0.5]\n"
+         "[[factors]]\nkey = \"interactions.*.damping_n\"\nrange = [0.1, 0.6]\n"
+         "[[factors]]\nkey = \"interactions.*.kn\"\nrange = [5000.0, 25000.0]\nscale = \"log\"\n"
+         "[design]\nkind = \"sobol\"\npoints = " + std::to_string(start_points) + "\n[measure]\nbody = \"disk_1\"\n";
+}
+
+nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(read_text(path)); }
+
+std::vector<std::string> catalogue_rows(const std::string& db) {
+  sqlite3* h = nullptr;
+  sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(h, "SELECT r.run, p.vals, r.seed, r.status, r.measure FROM runs r JOIN points p USING(point) ORDER BY run",
+                     -1, &s, nullptr);
+  std::vector<std::string> out;
+  while (sqlite3_step(s) == SQLITE_ROW) {
+    std::string r;
+    for (int c = 0; c < 5; ++c) {
+      const unsigned char* t = sqlite3_column_text(s, c);
+      const std::string v = t ? reinterpret_cast<const char*>(t) : "NULL";
+      r += (c == 4 ? sweep::fnv1a_hex(v) : v) + "|";  // the measure JSON by its hash: a readable failure
+    }
+    out.push_back(r);
+  }
+  sqlite3_finalize(s);
+  sqlite3_close(h);
+  return out;
+}
+
+// 20 s driven (about 4 revolutions measured) per run: short enough for CI, long enough
+// that 38 of the 60 runs of a space-filling search miss the target somewhere.
+const std::string kSets = "\"simulation.duration=20.0\", \"simulation.settle_time=0.5\", \"measure.from=2.0\"";
+
+TEST(Calibrate, MeetsATargetMadeAtKnownParametersWithin40Runs) {
+  TempDir d;
+  // The target: friction 0.3, damping ratio 0.25, kn 1.5e4, seed 101 (the search runs seed 1).
+  const CliResult t = run_millsim(
+      d, "run " + kScene + " --out " + d / "target.h5" +
+             " -q --set simulation.duration=20.0 --set simulation.settle_time=0.5 --set measure.from=2.0"
+             " --set 'interactions.*.friction=0.3' --set 'interactions.*.damping_n=0.25'"
+             " --set 'interactions.*.kn=15000' --seed 101");
+  ASSERT_EQ(t.rc, 0) << t.err;
+  ASSERT_EQ(run_millsim(d, "measure " + d / "target.h5" + " --body disk_1 --json " + d / "target.json").rc, 0);
+  std::ofstream(d / "cal.toml") << plan(kSets, 12);
+  const CliResult c = run_millsim(d, "calibrate " + d / "cal.toml" + " --target " + d / "target.json" +
+                                         " --budget 40 --out " + d / "cal -j2 -q");
+  ASSERT_EQ(c.rc, 0) << c.err;
+  const nlohmann::json j = read_json(d / "cal/calibration.json");
+  EXPECT_EQ(j["runs"].get<int>(), 40);
+  const nlohmann::json& best = j["best"][0];
+  std::printf("best: %s objective %.4g\n", best["factors"].dump().c_str(), best["objective"].get<double>());
+  // Met within the target's intervals: every moment overlaps.
+  EXPECT_EQ(best["model_order"].get<int>(), 8);
+  EXPECT_EQ(best["overlaps"].get<int>(), 8);
+  // The surrogate's batches did better than the 12-point space-filling start alone.
+  const auto& trace = j["best_objective_by_runs"];
+  const double start_best = trace[11][1].get<double>(), end_best = trace.back()[1].get<double>();
+  std::printf("best objective after the start: %.4g, after 40 runs: %.4g\n", start_best, end_best);
+  EXPECT_LT(end_best, 0.5 * start_best);
+  EXPECT_EQ(best["origin"].get<std::string>(), "proposed");
+  EXPECT_TRUE(std::filesystem::exists(d / "cal/calibration/model_order.png"));
+}
+
+TEST(Calibrate, GrownInTwoStepsIsTheCalibrationMadeInOne) {
+  TempDir d;
+  const std::string sets = "\"simulation.duration=1.0\", \"simulation.settle_time=0.3\", \"measure.from=0.5\"";
+  std::ofstream(d / "cal.toml") << plan(sets, 4);
+  const std::string target = std::string(MILLSIM_SOURCE_DIR) + "/data/thesis/thesis-data.json#in_situ_2d";
+  const std::string common = "calibrate " + d / "cal.toml" + " --target " + target + " -j2 -q";
+  ASSERT_EQ(run_millsim(d, common + " --budget 8 --out " + d / "one").rc, 0);
+  ASSERT_EQ(run_millsim(d, common + " --budget 6 --out " + d / "two").rc, 0);
+  const CliResult more = run_millsim(d, common + " --budget 8 --out " + d / "two");
+  ASSERT_EQ(more.rc, 0) << more.err;
+  const auto a = catalogue_rows(d / "one/catalogue.sqlite"), b = catalogue_rows(d / "two/catalogue.sqlite");
+  EXPECT_EQ(a.size(), 8u);
+  EXPECT_EQ(a, b);
+}
+
+TEST(Calibrate, RefusesWhatItCannotSearch) {
+  TempDir d;
+  const std::string target = std::string(MILLSIM_SOURCE_DIR) + "/data/thesis/thesis-data.json#in_situ_2d";
+  std::ofstream(d / "list.toml") << "scene = \"" + kScene + "\"\n[[factors]]\nkey = \"contact.torque\"\nvalues = [\"standard\", \"scaled\"]\n"
+                                    "[design]\nkind = \"sobol\"\npoints = 2\n";
+  CliResult r = run_millsim(d, "calibrate " + d / "list.toml" + " --target " + target + " --budget 10 --out " + d / "o");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("factors.0: calibrate searches ranges"), std::string::npos) << r.err;
+  std::ofstream(d / "big.toml") << plan("", 12);
+  r = run_millsim(d, "calibrate " + d / "big.toml" + " --target " + target + " --budget 10 --out " + d / "o2");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("exceeds --budget 10"), std::string::npos) << r.err;
+  r = run_millsim(d, "calibrate " + d / "big.toml" + " --budget 20 --out " + d / "o3");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("calibrate needs --target"), std::string::npos) << r.err;
+  r = run_millsim(d, "calibrate " + d / "big.toml" + " --target " + target + "_nope --budget 20 --out " + d / "o4");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("measure.target"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "o4/catalogue.sqlite"));
+}
+
+}  // namespace
+}  // namespace millsim::test
