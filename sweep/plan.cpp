@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -36,9 +37,10 @@ std::string toml_text(const nlohmann::json& v) {
   if (v.is_number_integer()) return std::to_string(v.get<std::int64_t>());
   if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
   char b[40];
-  // 17 digits give the double back exactly, so the run reads the value the design chose.
-  std::snprintf(b, sizeof b, "%.17g", v.get<double>());
-  std::string s = b;
+  // The shortest text that reads back as the same double, so the run gets exactly the
+  // value the design chose and a person reads 0.005, not 0.0050000000000000001.
+  const auto r = std::to_chars(b, b + sizeof b, v.get<double>());
+  std::string s(b, r.ptr);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // stay a float in TOML
   return s;
 }

@@ -79,7 +79,7 @@ TEST(SweepDesign, GridVariesTheLastFactorFastestAndSobolGrowsByPrefix) {
   EXPECT_DOUBLE_EQ(pts[1].values[1].get<double>(), 50.0);
   EXPECT_DOUBLE_EQ(pts[3].values[0].get<double>(), 0.5);
   EXPECT_EQ(sweep::run_overrides(g, pts[1], 7).back(), "simulation.seed=7");
-  EXPECT_EQ(sweep::run_overrides(g, pts[1], 7)[3], "interactions.*.friction=0.20000000000000001");
+  EXPECT_EQ(sweep::run_overrides(g, pts[1], 7)[3], "interactions.*.friction=0.2");
 
   const std::string sob = "[[factors]]\nkey = \"interactions.*.friction\"\nrange = [0.1, 0.5]\n"
                           "[[factors]]\nkey = \"interactions.*.kn\"\nrange = [5e3, 2.5e4]\nscale = \"log\"\n"
