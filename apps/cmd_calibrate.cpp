@@ -17,7 +17,7 @@ extern "C" void on_calibrate_signal(int) { g_stop.store(true); }
 
 struct CalibrateArgs {
   std::string plan, target, out;
-  int budget = 0, workers = -1;
+  int budget = 0, workers = -1, replicates = 4;
   std::uint64_t seed = 1;
   bool quiet = false;
 };
@@ -55,7 +55,7 @@ int calibrate_main(const CalibrateArgs& a) {
     return 0;
   }
   std::unique_ptr<sweep::Session> s;
-  sweep::CalibrateOptions o{a.budget, a.seed};
+  sweep::CalibrateOptions o{a.budget, a.seed, a.replicates};
   try {
     sweep::SweepPlan plan = sweep::load_plan(a.plan);
     if (!a.target.empty()) {
@@ -73,9 +73,11 @@ int calibrate_main(const CalibrateArgs& a) {
     if (plan.design.kind != sweep::DesignKind::Sobol && plan.design.kind != sweep::DesignKind::Lhs)
       throw InputError(a.plan + ": design.kind: calibrate starts from a \"sobol\" or \"lhs\" design");
     if (a.budget < 2) throw InputError("--budget " + std::to_string(a.budget) + ": must be at least 2 runs");
-    const std::size_t start = sweep::design_points(plan).size() * plan.seeds.size();
+    const std::size_t start = sweep::design_points(plan).size() * plan.seeds.size() +
+                              std::max<std::size_t>(a.replicates, plan.seeds.size()) - plan.seeds.size();
     if (static_cast<int>(start) > a.budget)
-      throw InputError(a.plan + ": design.points: the start (" + std::to_string(start) + " runs) exceeds --budget " +
+      throw InputError(a.plan + ": design.points: the start (" + std::to_string(start) +
+                       " runs with the replicates) exceeds --budget " +
                        std::to_string(a.budget));
     sweep::SessionOptions so{a.out, a.workers, false, a.quiet};
     s = std::make_unique<sweep::Session>(w, std::move(plan), so, "calibration", &g_stop);
@@ -114,6 +116,8 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--out,-o", a->out, "Calibration directory (a sweep directory; run again to resume)")->required();
   cmd->add_option("--workers,-j", a->workers, "Runs at once on this machine (default: the cores)");
   cmd->add_option("--seed", a->seed, "Seed of the search's own draws");
+  cmd->add_option("--replicates", a->replicates,
+                  "Seeds run at the first design point for the seed-to-seed spread (default 4; 1 = none)");
   cmd->add_flag("--quiet,-q", a->quiet, "No progress line");
   cmd->callback([a] {
     const int rc = calibrate_main(*a);

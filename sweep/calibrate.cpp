@@ -16,13 +16,52 @@ double half_sd(const Moment& m) { return (m.hi - m.lo) / (2 * kZ95); }
 
 }  // namespace
 
+std::vector<std::int64_t> replicate_seeds(const SweepPlan& plan, int replicates) {
+  std::vector<std::int64_t> seeds = plan.seeds;
+  for (std::int64_t k = 1; static_cast<int>(seeds.size()) < replicates; ++k)
+    if (std::find(seeds.begin(), seeds.end(), k) == seeds.end()) seeds.push_back(k);
+  return seeds;
+}
+
+namespace {
+
+std::map<std::int64_t, std::vector<RunRow>> done_by_point(Session& s) {
+  std::map<std::int64_t, std::vector<RunRow>> by_point;
+  for (RunRow& r : s.catalogue().runs()) {
+    auto& v = by_point[r.point];
+    if (r.status == "done") v.push_back(std::move(r));
+  }
+  return by_point;
+}
+
+}  // namespace
+
+SeedNoise seed_noise(Session& s) {
+  SeedNoise n;
+  std::map<std::string, double> ss;
+  for (const auto& [id, done] : done_by_point(s)) {
+    if (done.size() < 2) continue;
+    n.dof += static_cast<int>(done.size()) - 1;
+    for (const std::string& m : s.target()->measurands) {
+      double mean = 0;
+      for (const RunRow& r : done) mean += moment(r.measure, m).value / done.size();
+      for (const RunRow& r : done) ss[m] += std::pow(moment(r.measure, m).value - mean, 2);
+    }
+  }
+  if (n.dof > 0)
+    for (const auto& [m, v] : ss) n.sd[m] = std::sqrt(v / n.dof);
+  return n;
+}
+
 std::vector<PointScore> score_points(Session& s) {
   const Target& t = *s.target();
+  const SeedNoise noise = seed_noise(s);
+  const auto by_point_rows = done_by_point(s);
   std::map<std::int64_t, std::vector<const RunRow*>> by_point;
-  const std::vector<RunRow> runs = s.catalogue().runs();
-  for (const RunRow& r : runs) by_point[r.point];
-  for (const RunRow& r : runs)
-    if (r.status == "done") by_point[r.point].push_back(&r);
+  for (const auto& [id, rows] : by_point_rows) {
+    auto& v = by_point[id];
+    for (const RunRow& r : rows) v.push_back(&r);
+  }
   std::vector<PointScore> out;
   for (const auto& [id, done] : by_point) {
     PointScore p;
@@ -52,15 +91,13 @@ std::vector<PointScore> score_points(Session& s) {
       }
       double var_mean;
       double seed_sd = NAN;
-      if (v.size() >= 2) {
-        double ss = 0;
-        for (double x : v) ss += (x - mean) * (x - mean);
-        seed_sd = std::sqrt(ss / (v.size() - 1));
+      if (noise.dof > 0) {
+        seed_sd = noise.sd.at(m);
         var_mean = seed_sd * seed_sd / v.size();
       } else {
-        // One seed: the run's own interval stands for the seed-to-seed spread (for runs
-        // long against the charge's correlation time the two agree).
-        var_mean = std::pow(half_sd(moment(done.front()->measure, m)), 2);
+        // No replicates: the run's own interval stands for the seed-to-seed spread. It is
+        // narrower than that spread on short runs (docs/calibration.md), so this overfits.
+        var_mean = std::pow(half_sd(moment(done.front()->measure, m)), 2) / v.size();
       }
       const double ts = half_sd(tm);
       const double d = mean - tm.value;
@@ -80,11 +117,10 @@ nlohmann::json calibrate(Session& s, const CalibrateOptions& o) {
   const std::size_t d = plan.factors.size();
   const int seeds = static_cast<int>(plan.seeds.size());
   const std::vector<Point> start = design_points(plan);
-  if (static_cast<int>(start.size()) * seeds > o.budget)
-    throw InputError(plan.source + ": design.points: the start (" + std::to_string(start.size() * seeds) +
-                     " runs) exceeds --budget " + std::to_string(o.budget));
   nlohmann::json trace = nlohmann::json::array();
   s.run_points(start, "design");
+  // More seeds at the first point: the seed-to-seed spread the objective's variance needs.
+  if (o.replicates > seeds) s.run_points({start.front()}, "design", replicate_seeds(plan, o.replicates));
   while (!s.stopped()) {
     const int total = static_cast<int>(s.catalogue().runs().size());
     const int room = (o.budget - total) / seeds;
@@ -168,7 +204,9 @@ nlohmann::json calibrate(Session& s, const CalibrateOptions& o) {
     if (std::isfinite(j)) running_best = std::min(running_best, j);
     trace.push_back({k, std::isfinite(running_best) ? nlohmann::json(running_best) : nlohmann::json()});
   }
-  return {{"target", s.target()->spec},  {"measurands", s.target()->measurands}, {"budget", o.budget},
+  const SeedNoise noise = seed_noise(s);
+  nlohmann::json noise_j = {{"dof", noise.dof}, {"sd", noise.sd}};
+  return {{"target", s.target()->spec},  {"seed_to_seed", noise_j},  {"measurands", s.target()->measurands}, {"budget", o.budget},
           {"runs", used},                 {"points", scores.size()},               {"best", best},
           {"valid_runs_leading", leading}, {"valid_runs_any", any},                {"best_objective_by_runs", trace}};
 }

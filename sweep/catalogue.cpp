@@ -158,7 +158,9 @@ void Catalogue::make_views(const std::vector<std::string>& factor_keys) {
   exec(sql);
 }
 
-void Catalogue::add_points(const SweepPlan& plan, const std::vector<Point>& pts, const std::string& origin) {
+void Catalogue::add_points(const SweepPlan& plan, const std::vector<Point>& pts, const std::string& origin,
+                           const std::vector<std::int64_t>& seeds_for) {
+  const std::vector<std::int64_t>& seeds = seeds_for.empty() ? plan.seeds : seeds_for;
   std::map<std::string, std::int64_t> known;
   std::set<std::string> wanted;
   for (const auto& p : pts) wanted.insert(values_key(p.values));
@@ -183,7 +185,7 @@ void Catalogue::add_points(const SweepPlan& plan, const std::vector<Point>& pts,
         id = sqlite3_last_insert_rowid(db_);
         known[key] = id;
       }
-      for (const std::int64_t seed : plan.seeds) {
+      for (const std::int64_t seed : seeds) {
         if (have.count({id, seed})) continue;
         Stmt s(db_, "INSERT INTO runs(point, seed, status, overrides) VALUES(?, ?, 'pending', ?)");
         s.bind(1, id).bind(2, seed).bind(3, nlohmann::json(run_overrides(plan, p, seed)).dump()).step();

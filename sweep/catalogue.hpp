@@ -48,7 +48,9 @@ class Catalogue {
   // Adds the points and their runs (one per seed) that are not there yet, in order;
   // refuses (InputError) when a catalogued design point is not among `points`, so a
   // changed plan cannot silently mix two sweeps. Proposed points are not checked.
-  void add_points(const SweepPlan& plan, const std::vector<Point>& points, const std::string& origin);
+  // `seeds` replaces the plan's seeds for these points (calibrate's replicates).
+  void add_points(const SweepPlan& plan, const std::vector<Point>& points, const std::string& origin,
+                  const std::vector<std::int64_t>& seeds = {});
 
   std::vector<RunRow> runs() const;
   std::vector<PointRow> points() const;

@@ -55,8 +55,9 @@ RunRow Session::row_of(const JobResult& r) const {
   return row;
 }
 
-Counts Session::run_points(const std::vector<Point>& points, const std::string& origin) {
-  cat_->add_points(plan_, points, origin);
+Counts Session::run_points(const std::vector<Point>& points, const std::string& origin,
+                           const std::vector<std::int64_t>& seeds) {
+  cat_->add_points(plan_, points, origin, seeds);
   std::vector<JobSpec> todo;
   Counts c;
   for (const RunRow& r : cat_->runs()) {

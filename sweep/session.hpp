@@ -29,7 +29,8 @@ class Session {
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
   // Adds the points (and their seeds' runs) and runs every run not finished yet.
-  Counts run_points(const std::vector<Point>& points, const std::string& origin);
+  Counts run_points(const std::vector<Point>& points, const std::string& origin,
+                    const std::vector<std::int64_t>& seeds = {});
   Catalogue& catalogue() { return *cat_; }
   const SweepPlan& plan() const { return plan_; }
   const std::optional<Target>& target() const { return target_; }

@@ -27,6 +27,9 @@ struct BodySeries {
   double camera_rate = 30;   // Hz
 
   TimeSeries3 gyro;          // rad/s, body frame, as measured (noise, saturation)
+  // Runs only: the body's angular velocity itself, what a perfect gyro would read. The
+  // lab has no such series; it shows what the instrument's range and noise hide.
+  std::optional<TimeSeries3> gyro_truth;
   // Camera track: mill cross-section, origin on the mill axis, y up, x positive on
   // the side the charge is lifted; v[k].z() unused (0).
   TimeSeries3 track;         // m

@@ -100,6 +100,21 @@ MeasureSet load_measure_set(const std::string& spec, const LoadOptions& opt) {
     set.samples[m.name] = m.x;
   }
   set.summary = to_json(sums, meta);
+  if (set.series->gyro_truth) {
+    // E_r as the gyro would report it without clipping or noise, over the same window.
+    Samples er{"E_r_unclipped", "J", {}, {}};
+    const TimeSeries3& w = *set.series->gyro_truth;
+    for (std::size_t k = 0; k < w.t.size(); ++k) {
+      if (w.t[k] < mo.from || w.t[k] > mo.to) continue;
+      er.t.push_back(w.t[k]);
+      er.x.push_back(0.5 * w.v[k].dot(set.series->inertia * w.v[k]));
+    }
+    if (er.x.size() >= 10) {
+      set.summary["E_r_unclipped"] = to_json({summarize(er, opt.seed)}, nlohmann::json::object())["E_r_unclipped"];
+      set.summary["E_r_unclipped"]["note"] =
+          "from /instrumented/BODY/angular_velocity_body: the body's own spin, without the gyro's noise and range";
+    }
+  }
   if (meta["kind"] == "run") {
     try {
       set.summary["drive_torque_spectrum"] = to_json(torque_spectrum(file, mo.from));

@@ -61,6 +61,9 @@ BodySeries read_run(const std::string& path, const std::string& body) {
   b.lifters = static_cast<int>(f.attr_int("/mill", "lifters"));
   b.gyro = series(f, g + "/gyro/time", g + "/gyro/measured", 3);
   b.track = series(f, g + "/camera/time", g + "/camera/position", 2);
+  const std::string truth = "/instrumented/" + name;
+  if (f.has(truth + "/angular_velocity_body"))
+    b.gyro_truth = series(f, truth + "/time", truth + "/angular_velocity_body", 3);
   if (b.track.t.size() > 1) b.camera_rate = (b.track.t.size() - 1) / (b.track.t.back() - b.track.t.front());
   if (f.has(g + "/accelerometers/measured")) {
     TimeSeries3 a1, a2;

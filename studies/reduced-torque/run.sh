@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The reduced-torque study of docs/reduced-torque.md: five sweeps, their reports and
 # the summary table. OUT defaults to studies/reduced-torque/out (git-ignored).
-# 2D: 26 runs of 120 s (about 45 s each); 3D: 12 runs of 12 s (about 4 min each).
+# 2D: 13 runs of 120 s (about 45 s each); 3D: 6 runs of 12 s (about 4 min each).
 set -euo pipefail
 cd "$(dirname "$0")"
 OUT=${OUT:-out}

@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """The reduced-torque study's table (docs/reduced-torque.md) from its sweep catalogues.
 
-One row per run: the model and its strength, the mill speed, whether the gyro clipped,
-then each energy's mean with its decision interval (correlated where there is one) and
-the power. Usage: summarize.py OUT  (OUT holds the sweeps 2d-scaled, 2d-constant, ...).
+One row per run: the model and its strength, the mill speed, E_r as the lab's gyro reports
+it (range and noise) and as the body spins (unclipped), then the other energies' means with
+their decision intervals (correlated where there is one) and the power. Usage: summarize.py OUT  (OUT holds the sweeps 2d-scaled, 2d-constant, ...).
 """
 import json
 import os
@@ -21,7 +21,7 @@ def fmt(v):
 
 
 def main(out):
-    print("| sweep | strength | speed % | gyro clipped | E_r mean [J] | E_r sd [J] | E_k mean [J] | E_p mean [J] | power [W/kg] | model order | overlaps |")
+    print("| sweep | strength | speed % | E_r mean, gyro [J] | E_r mean, unclipped [J] | E_r sd, gyro [J] | E_k mean [J] | E_p mean [J] | power [W/kg] | model order | overlaps |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name in ["2d-scaled", "2d-constant", "2d-epsd", "3d-scaled", "3d-constant"]:
         db = os.path.join(out, name, "catalogue.sqlite")
@@ -35,13 +35,13 @@ def main(out):
             v = dict(zip(keys, json.loads(vals)))
             strength = v.get("contact.alpha", v.get("interactions.*.rolling_friction", ""))
             speed = v.get("drive.speed_percent_critical", 38.0)
-            clipped = "yes" if v.get("instrumented.*.gyro.saturate", 1) else "no"
             if status != "done":
-                print("| %s | %s | %s | %s | %s | | | | | | |" % (name, strength, speed, clipped, status))
+                print("| %s | %s | %s | %s | | | | | | | |" % (name, strength, speed, status))
                 continue
             m = json.loads(measure)
             print("| %s | %s | %g | %s | %s | %s | %s | %s | %s | %s | %s |" % (
-                name, strength, speed, clipped, fmt(interval(m["E_r"])), fmt(interval(m["E_r"], "sd")),
+                name, strength, speed, fmt(interval(m["E_r"])), fmt(interval(m["E_r_unclipped"])),
+                fmt(interval(m["E_r"], "sd")),
                 fmt(interval(m["E_k"])), fmt(interval(m["E_p"])), fmt(interval(m["p_W_per_kg"])),
                 "" if order is None else order, "" if overlaps is None else overlaps))
 
