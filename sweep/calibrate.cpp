@@ -120,7 +120,7 @@ nlohmann::json calibrate(Session& s, const CalibrateOptions& o) {
   nlohmann::json trace = nlohmann::json::array();
   s.run_points(start, "design");
   // More seeds at the first point: the seed-to-seed spread the objective's variance needs.
-  if (o.replicates > seeds) s.run_points({start.front()}, "design", replicate_seeds(plan, o.replicates));
+  if (o.replicates > seeds) s.run_points({start.front()}, "replicate", replicate_seeds(plan, o.replicates));
   while (!s.stopped()) {
     const int total = static_cast<int>(s.catalogue().runs().size());
     const int room = (o.budget - total) / seeds;
