@@ -100,6 +100,10 @@ int calibrate_main(const CalibrateArgs& a) {
     for (const auto& [k, v] : b["factors"].items()) std::printf(" %s=%s", k.c_str(), v.dump().c_str());
     std::printf("\n");
   }
+  for (const auto& e : c["sensitivity"])
+    std::printf("  sensitivity  %-32s main effect %.3g in log(1+J), length scale %.3g of its range\n",
+                e["factor"].get<std::string>().c_str(), e["main_effect_log1p_J"].get<double>(),
+                e["length_scale_unit_box"].get<double>());
   std::printf("  -> %s/calibration.json, %s/model_order.png, %s/objective_trace.png\n", a.out.c_str(), dir.c_str(),
               dir.c_str());
   return g_stop.load() ? 130 : 0;

@@ -112,6 +112,73 @@ std::vector<PointScore> score_points(Session& s) {
   return out;
 }
 
+namespace {
+
+struct Observations {
+  Eigen::MatrixXd X;  // unit-box coordinates of the scored points
+  Eigen::VectorXd Y;  // log(1 + J)
+  std::size_t points = 0;  // every catalogued point, scored or not
+};
+
+Observations observations(Session& s, std::size_t d) {
+  std::map<std::int64_t, PointRow> pts;
+  for (auto& p : s.catalogue().points()) pts[p.point] = p;
+  const std::vector<PointScore> scores = score_points(s);
+  double worst = 0;
+  for (const auto& sc : scores)
+    if (std::isfinite(sc.objective)) worst = std::max(worst, sc.objective);
+  std::vector<Eigen::VectorXd> xs;
+  std::vector<double> ys;
+  for (const auto& sc : scores) {
+    const PointRow& p = pts.at(sc.point);
+    Eigen::VectorXd x(d);
+    for (std::size_t k = 0; k < d; ++k) x[k] = p.unit[k];
+    // A point whose every run failed is as bad as the worst seen, so the search leaves it.
+    const double J = sc.runs_done > 0 ? sc.objective : worst;
+    if (!std::isfinite(J)) continue;
+    xs.push_back(x);
+    ys.push_back(std::log1p(J));  // chi-square-like objectives span decades; the log keeps the GP stationary
+  }
+  Observations o;
+  o.points = pts.size();
+  o.X.resize(xs.size(), d);
+  o.Y.resize(xs.size());
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    o.X.row(i) = xs[i].transpose();
+    o.Y[i] = ys[i];
+  }
+  return o;
+}
+
+// Per factor: the surrogate's length scale and how far its mean log(1 + J) moves along
+// that factor alone, the others held at the best point (a one-at-a-time main effect).
+nlohmann::json sensitivity(Session& s, const std::vector<double>& best_unit, std::uint64_t seed) {
+  const std::size_t d = best_unit.size();
+  const Observations obs = observations(s, d);
+  nlohmann::json out = nlohmann::json::array();
+  if (obs.X.rows() < 2) return out;
+  const GpFit fit = fit_gp(obs.X, obs.Y, Eigen::VectorXd(), seed);
+  for (std::size_t k = 0; k < d; ++k) {
+    Eigen::VectorXd x(d);
+    for (std::size_t j = 0; j < d; ++j) x[j] = best_unit[j];
+    double lo = INFINITY, hi = -INFINITY, at_lo = 0, at_hi = 0;
+    for (int i = 0; i <= 40; ++i) {
+      x[k] = i / 40.0;
+      const double m = predict(fit, x).mean;
+      if (m < lo) lo = m, at_lo = x[k];
+      if (m > hi) hi = m, at_hi = x[k];
+    }
+    out.push_back({{"factor", s.plan().factors[k].key},
+                   {"length_scale_unit_box", fit.length_scales[k]},
+                   {"main_effect_log1p_J", hi - lo},
+                   {"lowest_at", s.plan().factors[k].at(at_lo)},
+                   {"highest_at", s.plan().factors[k].at(at_hi)}});
+  }
+  return out;
+}
+
+}  // namespace
+
 nlohmann::json calibrate(Session& s, const CalibrateOptions& o) {
   const SweepPlan& plan = s.plan();
   const std::size_t d = plan.factors.size();
@@ -125,35 +192,12 @@ nlohmann::json calibrate(Session& s, const CalibrateOptions& o) {
     const int total = static_cast<int>(s.catalogue().runs().size());
     const int room = (o.budget - total) / seeds;
     if (room <= 0) break;
-    std::map<std::int64_t, PointRow> pts;
-    for (auto& p : s.catalogue().points()) pts[p.point] = p;
-    const std::vector<PointScore> scores = score_points(s);
-    double worst = 0;
-    for (const auto& sc : scores)
-      if (std::isfinite(sc.objective)) worst = std::max(worst, sc.objective);
-    std::vector<Eigen::VectorXd> xs;
-    std::vector<double> ys;
-    for (const auto& sc : scores) {
-      const PointRow& p = pts.at(sc.point);
-      Eigen::VectorXd x(d);
-      for (std::size_t k = 0; k < d; ++k) x[k] = p.unit[k];
-      // A point whose every run failed is as bad as the worst seen, so the search leaves it.
-      const double J = sc.runs_done > 0 ? sc.objective : worst;
-      if (!std::isfinite(J)) continue;
-      xs.push_back(x);
-      ys.push_back(std::log1p(J));  // chi-square-like objectives span decades; the log keeps the GP stationary
-    }
-    if (xs.size() < 2) break;
-    Eigen::MatrixXd X(xs.size(), d);
-    Eigen::VectorXd Y(xs.size());
-    for (std::size_t i = 0; i < xs.size(); ++i) {
-      X.row(i) = xs[i].transpose();
-      Y[i] = ys[i];
-    }
+    const Observations obs = observations(s, d);
+    if (obs.X.rows() < 2) break;
     // Seeded by how far the search is, not by this process's loop count, so a resumed
     // calibration proposes what an uninterrupted one would have.
-    const std::uint64_t stage = pts.size();
-    const GpFit fit = fit_gp(X, Y, Eigen::VectorXd(), o.seed + 7919 * stage);
+    const std::uint64_t stage = obs.points;
+    const GpFit fit = fit_gp(obs.X, obs.Y, Eigen::VectorXd(), o.seed + 7919 * stage);
     const int q = std::max(1, std::min(room, s.scheduler().slots()));
     const std::vector<Eigen::VectorXd> next = propose_batch(fit, q, o.seed + 104729 * stage);
     if (next.empty()) break;
@@ -206,9 +250,11 @@ nlohmann::json calibrate(Session& s, const CalibrateOptions& o) {
   }
   const SeedNoise noise = seed_noise(s);
   nlohmann::json noise_j = {{"dof", noise.dof}, {"sd", noise.sd}};
+  nlohmann::json sens = nlohmann::json::array();
+  if (!ranked.empty()) sens = sensitivity(s, pts.at(ranked.front().point).unit, o.seed);
   return {{"target", s.target()->spec},  {"seed_to_seed", noise_j},  {"measurands", s.target()->measurands}, {"budget", o.budget},
           {"runs", used},                 {"points", scores.size()},               {"best", best},
-          {"valid_runs_leading", leading}, {"valid_runs_any", any},                {"best_objective_by_runs", trace}};
+          {"sensitivity", sens}, {"valid_runs_leading", leading}, {"valid_runs_any", any},                {"best_objective_by_runs", trace}};
 }
 
 }  // namespace millsim::sweep
