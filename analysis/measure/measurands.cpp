@@ -1,6 +1,7 @@
 #include "measure/measurands.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.hpp"
 
@@ -44,8 +45,14 @@ std::vector<Samples> compute_measurands(const BodySeries& b, const MeasureOption
     er.x.push_back(0.5 * w.dot(b.inertia * w));
   }
   if (ek.x.size() < 10 || er.x.size() < 10)
-    throw InputError(b.source + ": fewer than 10 samples in the window [" + std::to_string(opt.from) + ", " +
-                     std::to_string(opt.to) + "] s");
+  {
+    char w[96];
+    if (opt.to < 1e299)
+      std::snprintf(w, sizeof w, "[%.6g, %.6g] s", opt.from, opt.to);
+    else
+      std::snprintf(w, sizeof w, "from %.6g s to the end", opt.from);
+    throw InputError(b.source + ": fewer than 10 samples in the window " + w);
+  }
   std::vector<Samples> out = {ep, ek, er, p};
   out.push_back(rate_of(ek, "dEk_dt"));
   out.push_back(rate_of(er, "dEr_dt"));
