@@ -58,6 +58,7 @@ int measure_main(MeasureArgs& a) {
   if (a.y0 != "shell" && a.y0 != "axis") throw InputError("--y0 " + a.y0 + ": must be 'shell' or 'axis'");
   a.opt.y0_lowest_shell = a.y0 != "axis";
   if (!a.json.empty()) check_output_path("--json", a.json, {a.input});
+  if (!a.plots.empty()) check_output_path("--plots", a.plots, {a.input}, OutputKind::Folder);
   const measure::MeasureSet set = measure::load_measure_set(a.input, a.opt);
   print_table(set.summary);
   if (!a.json.empty()) measure::write_json(a.json, set.summary);

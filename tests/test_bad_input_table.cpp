@@ -133,6 +133,9 @@ TEST(BadInput, TableOfRefusals) {
       {"export-xdmf incomplete", "export-xdmf {D}/inc.h5", 2, E + "{D}/inc.h5" + inc, "{D}/inc.xmf"},
       {"render incomplete", "render {D}/inc.h5 --out {D}/inc.mp4", 2, E + "{D}/inc.h5" + inc, "{D}/inc.mp4"},
       {"track-validate incomplete", "track-validate {D}/inc.h5", 2, E + "{D}/inc.h5" + inc, ""},
+      {"run --restart incomplete", "run {S} -o {D}/re.h5 --restart {D}/inc.h5" + quick, 2, E + "{D}/inc.h5" + inc, "{D}/re.h5"},
+      {"measure --plots into a file", "measure {D}/run.h5 --plots {D}/run.h5", 2,
+       E + "--plots {D}/run.h5: is the input {D}/run.h5; not overwriting it", ""},
       // 7. A non-finite mesh vertex is refused, naming the file and the vertex.
       {"NaN mesh vertex", "run {D}/nan.toml -o {D}/nan.h5" + quick, 2,
        E + "{D}/nan.toml: mill.parts.0.mesh: {D}/nan.stl: vertex 2 (0, nan, 0) of face 0 is not finite", "{D}/nan.h5"},

@@ -157,6 +157,8 @@ RunStart read_run_start(const std::string& path) {
   s.csv = false;
   try {
     const io::H5Reader f(path);
+    // A run killed mid-write has a consistent prefix but no end state to restart from.
+    io::require_complete_run(f, path);
     for (const char* d : {"/bodies/position", "/bodies/velocity", "/bodies/angular_velocity", "/bodies/orientation",
                           "/bodies/shape", "/bodies/radius", "/bodies/length", "/bodies/instrumented", "/time",
                           "/mill/angle", "/mill/radius", "/mill/length"})
