@@ -117,6 +117,7 @@ namespace {
 struct Observations {
   Eigen::MatrixXd X;  // unit-box coordinates of the scored points
   Eigen::VectorXd Y;  // log(1 + J)
+  Eigen::VectorXd noise;  // the variance of each Y that J's own sampling implies
   std::size_t points = 0;  // every catalogued point, scored or not
 };
 
@@ -127,8 +128,9 @@ Observations observations(Session& s, std::size_t d) {
   double worst = 0;
   for (const auto& sc : scores)
     if (std::isfinite(sc.objective)) worst = std::max(worst, sc.objective);
+  const double k = static_cast<double>(s.target()->measurands.size());
   std::vector<Eigen::VectorXd> xs;
-  std::vector<double> ys;
+  std::vector<double> ys, vs;
   for (const auto& sc : scores) {
     const PointRow& p = pts.at(sc.point);
     Eigen::VectorXd x(d);
@@ -138,14 +140,23 @@ Observations observations(Session& s, std::size_t d) {
     if (!std::isfinite(J)) continue;
     xs.push_back(x);
     ys.push_back(std::log1p(J));  // chi-square-like objectives span decades; the log keeps the GP stationary
+    // J is a sum of k squared standardized differences: noncentral chi-square with
+    // variance 2(k + 2 lambda), lambda ~ J - k. Told this, the GP stops reading seed
+    // noise as structure (it did: length scales at their 0.01 floor).
+    // The log's slope is taken where J is expected (at least k), so a lucky low J is
+    // not given a huge variance.
+    const double var_J = 2 * (k + 2 * std::max(J - k, 0.0)), at = 1 + std::max(J, k);
+    vs.push_back(var_J / (at * at));
   }
   Observations o;
   o.points = pts.size();
   o.X.resize(xs.size(), d);
   o.Y.resize(xs.size());
+  o.noise.resize(xs.size());
   for (std::size_t i = 0; i < xs.size(); ++i) {
     o.X.row(i) = xs[i].transpose();
     o.Y[i] = ys[i];
+    o.noise[i] = vs[i];
   }
   return o;
 }
@@ -157,7 +168,7 @@ nlohmann::json sensitivity(Session& s, const std::vector<double>& best_unit, std
   const Observations obs = observations(s, d);
   nlohmann::json out = nlohmann::json::array();
   if (obs.X.rows() < 2) return out;
-  const GpFit fit = fit_gp(obs.X, obs.Y, Eigen::VectorXd(), seed);
+  const GpFit fit = fit_gp(obs.X, obs.Y, obs.noise, seed);
   for (std::size_t k = 0; k < d; ++k) {
     Eigen::VectorXd x(d);
     for (std::size_t j = 0; j < d; ++j) x[j] = best_unit[j];
@@ -197,7 +208,7 @@ nlohmann::json calibrate(Session& s, const CalibrateOptions& o) {
     // Seeded by how far the search is, not by this process's loop count, so a resumed
     // calibration proposes what an uninterrupted one would have.
     const std::uint64_t stage = obs.points;
-    const GpFit fit = fit_gp(obs.X, obs.Y, Eigen::VectorXd(), o.seed + 7919 * stage);
+    const GpFit fit = fit_gp(obs.X, obs.Y, obs.noise, o.seed + 7919 * stage);
     const int q = std::max(1, std::min(room, s.scheduler().slots()));
     const std::vector<Eigen::VectorXd> next = propose_batch(fit, q, o.seed + 104729 * stage);
     if (next.empty()) break;
