@@ -126,6 +126,13 @@ TEST(BadInput, TableOfRefusals) {
       {"--seed -5", "run {S} -o {D}/x.h5 --seed -5" + quick, 2, E + "--seed -5: must be >= 0", "{D}/x.h5"},
       {"measure --from nan", "measure {D}/run.h5 --from nan", 2, E + "--from nan: must be a number", ""},
       {"measure --y0 floor", "measure {D}/run.h5 --y0 floor", 2, E + "--y0 floor: must be 'shell' or 'axis'", ""},
+      // 2. The meshes must be the mill the scene describes.
+      {"mill.radius against the mesh", "run {S} -o {D}/x.h5 --set mill.radius=0.5" + quick, 2,
+       E + "--set mill.radius: 0.5 m, but the mill's meshes reach r = 1.099 m from the axis (check mill.scale, "
+           "mill.axis and mill.offset)", "{D}/x.h5"},
+      {"mill.length against the mesh", "run {S} -o {D}/x.h5 --set mill.length=0.05" + quick, 2,
+       E + "--set mill.length: 0.05 m, but the mill's meshes span z = 0..0.1016 m along the axis (check mill.scale, "
+           "mill.axis and mill.offset)", "{D}/x.h5"},
       // 6. Readers refuse a run file that was never completed.
       {"measure incomplete", "measure {D}/inc.h5", 2, E + "{D}/inc.h5" + inc, ""},
       {"compare incomplete", "compare {D}/inc.h5 {D}/run.h5", 2, E + "{D}/inc.h5" + inc, ""},

@@ -1,5 +1,8 @@
 #include "scene/mill_parts.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <optional>
 
 #include "core/error.hpp"
@@ -74,6 +77,32 @@ MillParts generate(const TableReader& mill, const MillSize& size, const std::str
   }
 }
 
+// The meshes must be the mill the scene describes: a shell drawn in mm with
+// mill.scale 1, or a mill.radius meant for another mesh, would otherwise run with
+// the charge placed by one size and contained by the other.
+void check_extent(const TableReader& mill, const MillSize& size, const std::vector<MeshPart>& parts) {
+  if (parts.empty()) return;
+  double r_max = 0, z_min = INFINITY, z_max = -INFINITY;
+  for (const auto& p : parts)
+    for (const Vec3& v : p.mesh.vertices) {
+      r_max = std::max(r_max, std::hypot(v.x(), v.y()));
+      z_min = std::min(z_min, v.z());
+      z_max = std::max(z_max, v.z());
+    }
+  auto text = [](double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", x);
+    return std::string(b);
+  };
+  // A shell may have thickness or flanges outside its inner radius, never less than it.
+  if (size.radius > 0 && (r_max < 0.98 * size.radius || r_max > 1.5 * size.radius))
+    mill.fail("radius", text(size.radius) + " m, but the mill's meshes reach r = " + text(r_max) +
+                            " m from the axis (check mill.scale, mill.axis and mill.offset)");
+  if (size.length > 0 && (z_max - z_min < 0.98 * size.length || z_max - z_min > 1.5 * size.length))
+    mill.fail("length", text(size.length) + " m, but the mill's meshes span z = " + text(z_min) + ".." + text(z_max) +
+                            " m along the axis (check mill.scale, mill.axis and mill.offset)");
+}
+
 }  // namespace
 
 std::vector<MeshPart> read_mill_parts(const TableReader& mill, const MillSize& size, const std::filesystem::path& base,
@@ -119,6 +148,7 @@ std::vector<MeshPart> read_mill_parts(const TableReader& mill, const MillSize& s
     for (const char* key : kProfileKeys)
       if (profile.has(key)) profile.fail(key, "has no effect: no [[mill.parts]] part is generated");
   }
+  check_extent(mill, size, parts);
   if (!frame)
     for (const char* key : {"axis", "scale", "offset"})
       if (mill.has(key))
