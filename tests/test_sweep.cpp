@@ -234,8 +234,10 @@ TEST(SweepCli, MpiRanksGiveThePoolsMeasurands) {
   write(d / "plan.toml", plan_text("[[factors]]\nkey = \"drive.speed_percent_critical\"\nvalues = [38.0, 50.0, 60.0]\n"));
   const CliResult pool = run_millsim(d, "sweep " + d / "plan.toml" + " --out " + d / "pool -j2 -q");
   ASSERT_EQ(pool.rc, 0) << pool.err;
-  // CI runs as root; Open MPI refuses that unless told.
-  const std::string cmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 3 " +
+  // CI runs as root, which Open MPI refuses unless told; containers often forbid the
+  // cross-process memory reads of its shared-memory transport's large-message path.
+  const std::string cmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                          "OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --oversubscribe -np 3 " +
                           std::string(MILLSIM_BINARY) + " sweep " + d / "plan.toml" + " --out " + d / "mpi -q > " +
                           d / "mpi.txt 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text(d / "mpi.txt");
