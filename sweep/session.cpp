@@ -16,6 +16,13 @@ Session::Session(const World& w, SweepPlan plan, const SessionOptions& o, const 
     : w_(w), plan_(std::move(plan)), opt_(o), stop_(stop) {
   opt_.dir = std::filesystem::absolute(o.dir).lexically_normal().string();
   plan_.scene = std::filesystem::absolute(plan_.scene).lexically_normal().string();
+  // Absolute, so workers, reports and a resumed sweep read it from any directory.
+  if (!plan_.measure.target.empty()) {
+    const auto hash = plan_.measure.target.find('#');
+    const std::string file = plan_.measure.target.substr(0, hash);
+    plan_.measure.target = std::filesystem::absolute(file).lexically_normal().string() +
+                           (hash == std::string::npos ? "" : plan_.measure.target.substr(hash));
+  }
   target_ = load_target(plan_);
   int local = o.workers;
   if (local < 0) local = w.mpi && w.size > 1 ? 0 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

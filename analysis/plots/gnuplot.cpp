@@ -98,6 +98,21 @@ void error_plot(const std::string& png, const std::string& title, const std::str
                        " noenhanced\nset ylabel " + quote(ylabel) + " noenhanced\nset grid\nset key outside bottom center horizontal\nset offsets graph 0.05, graph 0.05, 0, 0\n";
   if (log_x) script += "set logscale x\n";
   const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
+  // The range holds the target's band too: a target far from every run is the finding.
+  double y0 = INFINITY, y1 = -INFINITY;
+  for (const auto& e : series)
+    for (std::size_t i = 0; i < e.lo.size(); ++i) {
+      y0 = std::min(y0, e.lo[i]);
+      y1 = std::max(y1, e.hi[i]);
+    }
+  if (band) {
+    y0 = std::min(y0, band->lo);
+    y1 = std::max(y1, band->hi);
+  }
+  if (std::isfinite(y0) && std::isfinite(y1) && y1 > y0) {
+    const double pad = 0.05 * (y1 - y0);
+    script += "set yrange [" + std::to_string(y0 - pad) + ":" + std::to_string(y1 + pad) + "]\n";
+  }
   if (band) {
     script += "set object 1 rect from graph 0, first " + std::to_string(band->lo) + " to graph 1, first " +
               std::to_string(band->hi) + " fc rgb '#808080' fs transparent solid 0.2 noborder behind\n";
