@@ -43,20 +43,10 @@ void figures(const nlohmann::json& c, const std::string& dir) {
                    "runs", "log10 objective (sum of squared standardized differences)", {t});
 }
 
-int calibrate_main(const CalibrateArgs& a) {
-  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_calibrate_signal);
-  const sweep::World w = sweep::init_world();
-  struct Finalize {
-    sweep::World w;
-    ~Finalize() { sweep::finalize_world(w); }
-  } fin{w};
-  if (w.rank > 0) {
-    sweep::serve(w, &g_stop);
-    return 0;
-  }
+int coordinate(const sweep::World& w, const CalibrateArgs& a) {
   std::unique_ptr<sweep::Session> s;
-  sweep::CalibrateOptions o{a.budget, a.seed, a.replicates};
-  try {
+  const sweep::CalibrateOptions o{a.budget, a.seed, a.replicates};
+  {
     sweep::SweepPlan plan = sweep::load_plan(a.plan);
     if (!a.target.empty()) {
       const auto hash = a.target.find('#');
@@ -81,9 +71,6 @@ int calibrate_main(const CalibrateArgs& a) {
                        std::to_string(a.budget));
     sweep::SessionOptions so{a.out, a.workers, false, a.quiet};
     s = std::make_unique<sweep::Session>(w, std::move(plan), so, "calibration", &g_stop);
-  } catch (...) {
-    sweep::Scheduler(w, 0, nullptr, true).release();
-    throw;
   }
   const nlohmann::json c = sweep::calibrate(*s, o);
   s->scheduler().release();
@@ -107,6 +94,11 @@ int calibrate_main(const CalibrateArgs& a) {
   std::printf("  -> %s/calibration.json, %s/model_order.png, %s/objective_trace.png\n", a.out.c_str(), dir.c_str(),
               dir.c_str());
   return g_stop.load() ? 130 : 0;
+}
+
+int calibrate_main(const CalibrateArgs& a) {
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_calibrate_signal);
+  return sweep::run_world(&g_stop, [&](const sweep::World& w) { return coordinate(w, a); });
 }
 
 }  // namespace

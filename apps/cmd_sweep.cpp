@@ -35,27 +35,9 @@ int dry_run(const std::string& path) {
   return 0;
 }
 
-int sweep_main(const SweepArgs& a) {
-  if (a.dry_run) return dry_run(a.plan);
-  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_sweep_signal);
-  const sweep::World w = sweep::init_world();
-  struct Finalize {
-    sweep::World w;
-    ~Finalize() { sweep::finalize_world(w); }
-  } fin{w};
-  if (w.rank > 0) {
-    sweep::serve(w, &g_stop);
-    return 0;
-  }
-  std::unique_ptr<sweep::Session> s;
-  try {
-    sweep::SessionOptions o{a.out, a.workers, a.retry_failed, a.quiet};
-    s = std::make_unique<sweep::Session>(w, sweep::load_plan(a.plan), o, "sweep", &g_stop);
-  } catch (...) {
-    // The other ranks wait for work; they must be let go before rank 0 exits.
-    sweep::Scheduler(w, 0, nullptr, true).release();
-    throw;
-  }
+int coordinate(const sweep::World& w, const SweepArgs& a) {
+  const sweep::SessionOptions o{a.out, a.workers, a.retry_failed, a.quiet};
+  const auto s = std::make_unique<sweep::Session>(w, sweep::load_plan(a.plan), o, "sweep", &g_stop);
   const sweep::Counts c = s->run_points(sweep::design_points(s->plan()), "design");
   s->scheduler().release();
   std::printf("millsim sweep: %s -> %s: %d of %d runs done, %d failed%s\n", a.plan.c_str(),
@@ -66,6 +48,12 @@ int sweep_main(const SweepArgs& a) {
                 s->catalogue().path().c_str());
   if (g_stop.load()) return 130;
   return c.failed > 0 ? 3 : 0;
+}
+
+int sweep_main(const SweepArgs& a) {
+  if (a.dry_run) return dry_run(a.plan);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_sweep_signal);
+  return sweep::run_world(&g_stop, [&](const sweep::World& w) { return coordinate(w, a); });
 }
 
 }  // namespace

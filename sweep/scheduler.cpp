@@ -17,6 +17,15 @@ namespace {
 
 enum Tag { kJob = 1, kResult = 2, kStop = 3 };
 
+// Once per process: a second STOP would wait for a rank that has already left.
+bool g_released = false;
+
+void release_ranks(const World& w) {
+  if (g_released || !w.mpi) return;
+  g_released = true;
+  for (int r = 1; r < w.size; ++r) MPI_Send("", 0, MPI_CHAR, r, kStop, MPI_COMM_WORLD);
+}
+
 void send(const std::string& text, int to, int tag) {
   MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD);
 }
@@ -100,9 +109,24 @@ Scheduler::Scheduler(const World& w, int local_slots, const std::atomic<bool>* s
 Scheduler::~Scheduler() { release(); }
 
 void Scheduler::release() {
-  if (released_ || !w_.mpi) return;
   released_ = true;
-  for (int r = 1; r < w_.size; ++r) send("", r, kStop);
+  release_ranks(w_);
+}
+
+int run_world(const std::atomic<bool>* stop, const std::function<int(const World&)>& coordinator) {
+  const World w = init_world();
+  struct Finalize {
+    World w;
+    ~Finalize() {
+      release_ranks(w);
+      finalize_world(w);
+    }
+  } fin{w};
+  if (w.rank > 0) {
+    serve(w, stop);
+    return 0;
+  }
+  return coordinator(w);
 }
 
 void Scheduler::run(const std::vector<JobSpec>& jobs, Counts base,

@@ -25,6 +25,11 @@ void finalize_world(const World& w);
 // The loop of ranks > 0 until rank 0 releases them.
 void serve(const World& w, const std::atomic<bool>* stop);
 
+// What `sweep` and `calibrate` share: starts MPI when launched under it, runs
+// `coordinator` on rank 0 and serve() on the others, lets the other ranks go
+// however rank 0 ends (an error before any run included), and finalizes MPI.
+int run_world(const std::atomic<bool>* stop, const std::function<int(const World&)>& coordinator);
+
 struct Counts {
   int done = 0, failed = 0, total = 0;
 };
