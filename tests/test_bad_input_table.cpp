@@ -128,8 +128,8 @@ TEST(BadInput, TableOfRefusals) {
       {"measure --y0 floor", "measure {D}/run.h5 --y0 floor", 2, E + "--y0 floor: must be 'shell' or 'axis'", ""},
       // 2. The meshes must be the mill the scene describes.
       {"mill.radius against the mesh", "run {S} -o {D}/x.h5 --set mill.radius=0.5" + quick, 2,
-       E + "--set mill.radius: 0.5 m, but the mill's meshes reach r = 1.099 m from the axis (check mill.scale, "
-           "mill.axis and mill.offset)", "{D}/x.h5"},
+       E + "--set mill.radius: 0.5 m, but the mill's shell (its part of least reach) reaches r = 0.762 m from the "
+           "axis (check mill.scale, mill.axis and mill.offset)", "{D}/x.h5"},
       {"mill.length against the mesh", "run {S} -o {D}/x.h5 --set mill.length=0.05" + quick, 2,
        E + "--set mill.length: 0.05 m, but the mill's meshes span z = 0..0.1016 m along the axis (check mill.scale, "
            "mill.axis and mill.offset)", "{D}/x.h5"},

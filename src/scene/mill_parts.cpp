@@ -82,22 +82,27 @@ MillParts generate(const TableReader& mill, const MillSize& size, const std::str
 // the charge placed by one size and contained by the other.
 void check_extent(const TableReader& mill, const MillSize& size, const std::vector<MeshPart>& parts) {
   if (parts.empty()) return;
-  double r_max = 0, z_min = INFINITY, z_max = -INFINITY;
-  for (const auto& p : parts)
+  // The shell is the part that reaches least far from the axis (end walls may overhang it).
+  double r_max = INFINITY, z_min = INFINITY, z_max = -INFINITY;
+  for (const auto& p : parts) {
+    double reach = 0;
     for (const Vec3& v : p.mesh.vertices) {
-      r_max = std::max(r_max, std::hypot(v.x(), v.y()));
+      reach = std::max(reach, std::hypot(v.x(), v.y()));
       z_min = std::min(z_min, v.z());
       z_max = std::max(z_max, v.z());
     }
+    if (!p.mesh.vertices.empty()) r_max = std::min(r_max, reach);
+  }
+  if (!std::isfinite(r_max)) return;
   auto text = [](double x) {
     char b[32];
     std::snprintf(b, sizeof b, "%.4g", x);
     return std::string(b);
   };
   // A shell may have thickness or flanges outside its inner radius, never less than it.
-  if (size.radius > 0 && (r_max < 0.98 * size.radius || r_max > 1.5 * size.radius))
-    mill.fail("radius", text(size.radius) + " m, but the mill's meshes reach r = " + text(r_max) +
-                            " m from the axis (check mill.scale, mill.axis and mill.offset)");
+  if (size.radius > 0 && (r_max < 0.98 * size.radius || r_max > 1.25 * size.radius))
+    mill.fail("radius", text(size.radius) + " m, but the mill's shell (its part of least reach) reaches r = " +
+                            text(r_max) + " m from the axis (check mill.scale, mill.axis and mill.offset)");
   if (size.length > 0 && (z_max - z_min < 0.98 * size.length || z_max - z_min > 1.5 * size.length))
     mill.fail("length", text(size.length) + " m, but the mill's meshes span z = " + text(z_min) + ".." + text(z_max) +
                             " m along the axis (check mill.scale, mill.axis and mill.offset)");
