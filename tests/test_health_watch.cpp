@@ -23,8 +23,6 @@ TEST(HealthWatch, EscapesAndDeepOverlapsEndTheRunWithoutAFile) {
   const std::vector<std::pair<std::string, std::string>> rows = {
       // Gravity of 1e30: every body tunnels through the shell in its first driven step.
       {"--set simulation.gravity=[0,-1e30,0] --duration 1 --set simulation.settle_time=0.2", "39 bodies left the mill"},
-      // A mesh in mm read as m (scale 1000): the shell is 1,000 times too big for mill.radius.
-      {"--set mill.scale=1000 --duration 0.5", "39 bodies left the mill (body 0 at r = "},
       // 1e6 % critical: the liner drives bodies into each other faster than the springs hold.
       {"--set drive.speed_percent_critical=1e6 --duration 1 --set simulation.settle_time=0.2",
        "a contact overlaps by "},
@@ -38,6 +36,13 @@ TEST(HealthWatch, EscapesAndDeepOverlapsEndTheRunWithoutAFile) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_EQ(left_with_prefix(d, "out."), "") << args;
   }
+  // A mesh in mm read as m (scale 1000) no longer gets as far as the watch: the mesh
+  // extent check refuses it before the run (docs/reliability.md).
+  const CliResult mm = run_lab2d(d, "--set mill.scale=1000 --duration 0.5");
+  EXPECT_EQ(mm.rc, 2);
+  EXPECT_NE(mm.err.find("mill.radius: 0.762 m, but the mill's shell (its part of least reach) reaches r = 762 m"),
+            std::string::npos) << mm.err;
+  EXPECT_EQ(left_with_prefix(d, "out."), "");
 }
 
 TEST(HealthWatch, AHealthyRunRecordsWhatTheWatchSaw) {
