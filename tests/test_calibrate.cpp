@@ -1,6 +1,7 @@
 // millsim calibrate: a target made by millsim itself at known parameters is met
-// within its intervals by a 40-run search; a calibration grown in two steps is the
-// one made in one; bad calibrations are refused (docs/calibration.md).
+// within its intervals by a 40-run search, which goes where the target is met; a
+// calibration grown in two steps is the one made in one; bad calibrations are
+// refused (docs/calibration.md).
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -46,7 +47,7 @@ std::vector<std::string> catalogue_rows(const std::string& db) {
 }
 
 // 20 s driven (about 4 revolutions measured) per run: short enough for CI, long enough
-// that 38 of the 60 runs of a space-filling search miss the target somewhere.
+// that most runs of a space-filling start miss the target somewhere.
 const std::string kSets = "\"simulation.duration=20.0\", \"simulation.settle_time=0.5\", \"measure.from=2.0\"";
 
 TEST(Calibrate, MeetsATargetMadeAtKnownParametersWithin40Runs) {
@@ -70,12 +71,25 @@ TEST(Calibrate, MeetsATargetMadeAtKnownParametersWithin40Runs) {
   // Met within the target's intervals: every moment overlaps.
   EXPECT_EQ(best["model_order"].get<int>(), 8);
   EXPECT_EQ(best["overlaps"].get<int>(), 8);
-  // The surrogate's batches did better than the 12-point space-filling start alone.
-  const auto& trace = j["best_objective_by_runs"];
-  const double start_best = trace[11][1].get<double>(), end_best = trace.back()[1].get<double>();
-  std::printf("best objective after the start: %.4g, after 40 runs: %.4g\n", start_best, end_best);
-  EXPECT_LT(end_best, 0.5 * start_best);
-  EXPECT_EQ(best["origin"].get<std::string>(), "proposed");
+  // The seed-to-seed spread came from the four replicates at the first point.
+  EXPECT_EQ(j["seed_to_seed"]["dof"].get<int>(), 3);
+  // The search goes where the target is met: its proposed runs meet all eight moments
+  // far more often than the space-filling start's (11 of 25 against 2 of 15 when written).
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open_v2((d / "cal/catalogue.sqlite").c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  auto fraction = [&](const std::string& origin) {
+    sqlite3_stmt* q = nullptr;
+    sqlite3_prepare_v2(h, ("SELECT avg(r.model_order = 8) FROM runs r JOIN points p USING(point) WHERE p.origin = '" +
+                           origin + "'").c_str(), -1, &q, nullptr);
+    sqlite3_step(q);
+    const double f = sqlite3_column_double(q, 0);
+    sqlite3_finalize(q);
+    return f;
+  };
+  const double start = fraction("design"), proposed = fraction("proposed");
+  sqlite3_close(h);
+  std::printf("runs meeting all eight moments: start %.2f, proposed %.2f\n", start, proposed);
+  EXPECT_GT(proposed, 2 * start);
   EXPECT_TRUE(std::filesystem::exists(d / "cal/calibration/model_order.png"));
 }
 
@@ -84,13 +98,16 @@ TEST(Calibrate, GrownInTwoStepsIsTheCalibrationMadeInOne) {
   const std::string sets = "\"simulation.duration=1.0\", \"simulation.settle_time=0.3\", \"measure.from=0.5\"";
   std::ofstream(d / "cal.toml") << plan(sets, 4);
   const std::string target = std::string(MILLSIM_SOURCE_DIR) + "/data/thesis/thesis-data.json#in_situ_2d";
-  const std::string common = "calibrate " + d / "cal.toml" + " --target " + target + " -j2 -q";
-  ASSERT_EQ(run_millsim(d, common + " --budget 8 --out " + d / "one").rc, 0);
-  ASSERT_EQ(run_millsim(d, common + " --budget 6 --out " + d / "two").rc, 0);
-  const CliResult more = run_millsim(d, common + " --budget 8 --out " + d / "two");
+  // 4 start runs and one more seed at the first point, then batches of two (two slots):
+  // budget 7 stops after one batch, budget 9 after two, so the second step must add
+  // exactly the batch the uninterrupted calibration added.
+  const std::string common = "calibrate " + d / "cal.toml" + " --target " + target + " -j2 -q --replicates 2";
+  ASSERT_EQ(run_millsim(d, common + " --budget 9 --out " + d / "one").rc, 0);
+  ASSERT_EQ(run_millsim(d, common + " --budget 7 --out " + d / "two").rc, 0);
+  const CliResult more = run_millsim(d, common + " --budget 9 --out " + d / "two");
   ASSERT_EQ(more.rc, 0) << more.err;
   const auto a = catalogue_rows(d / "one/catalogue.sqlite"), b = catalogue_rows(d / "two/catalogue.sqlite");
-  EXPECT_EQ(a.size(), 8u);
+  EXPECT_EQ(a.size(), 9u);
   EXPECT_EQ(a, b);
 }
 
