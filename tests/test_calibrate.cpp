@@ -74,7 +74,7 @@ TEST(Calibrate, MeetsATargetMadeAtKnownParametersWithin40Runs) {
   // The seed-to-seed spread came from the four replicates at the first point.
   EXPECT_EQ(j["seed_to_seed"]["dof"].get<int>(), 3);
   // The search goes where the target is met: its proposed runs meet all eight moments
-  // far more often than the space-filling start's (11 of 25 against 2 of 15 when written).
+  // far more often than the space-filling start's (13 of 25 against 2 of 15 when written).
   sqlite3* h = nullptr;
   ASSERT_EQ(sqlite3_open_v2((d / "cal/catalogue.sqlite").c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
   auto fraction = [&](const std::string& origin) {
