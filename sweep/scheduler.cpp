@@ -108,10 +108,7 @@ Scheduler::Scheduler(const World& w, int local_slots, const std::atomic<bool>* s
 
 Scheduler::~Scheduler() { release(); }
 
-void Scheduler::release() {
-  released_ = true;
-  release_ranks(w_);
-}
+void Scheduler::release() { release_ranks(w_); }
 
 int run_world(const std::atomic<bool>* stop, const std::function<int(const World&)>& coordinator) {
   const World w = init_world();

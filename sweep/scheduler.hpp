@@ -49,7 +49,7 @@ class Scheduler {
   World w_;
   int local_;
   const std::atomic<bool>* stop_;
-  bool quiet_, released_ = false;
+  bool quiet_;
 };
 
 std::string worker_name(const World& w, int slot);

@@ -3,11 +3,11 @@
 // calibration grown in two steps is the one made in one; bad calibrations are
 // refused (docs/calibration.md).
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <nlohmann/json.hpp>
 
 #include "sweep/scene_hash.hpp"
+#include "test_catalogue.hpp"
 #include "test_io.hpp"
 
 namespace millsim::test {
@@ -25,24 +25,14 @@ std::string plan(const std::string& sets, int start_points) {
 
 nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(read_text(path)); }
 
+// Each run's point, seed, status and its measure JSON by hash (a readable failure).
 std::vector<std::string> catalogue_rows(const std::string& db) {
-  sqlite3* h = nullptr;
-  sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr);
-  sqlite3_stmt* s = nullptr;
-  sqlite3_prepare_v2(h, "SELECT r.run, p.vals, r.seed, r.status, r.measure FROM runs r JOIN points p USING(point) ORDER BY run",
-                     -1, &s, nullptr);
   std::vector<std::string> out;
-  while (sqlite3_step(s) == SQLITE_ROW) {
-    std::string r;
-    for (int c = 0; c < 5; ++c) {
-      const unsigned char* t = sqlite3_column_text(s, c);
-      const std::string v = t ? reinterpret_cast<const char*>(t) : "NULL";
-      r += (c == 4 ? sweep::fnv1a_hex(v) : v) + "|";  // the measure JSON by its hash: a readable failure
-    }
-    out.push_back(r);
+  for (const std::string& r : query_rows(db, "SELECT r.run, p.vals, r.seed, r.status, r.measure FROM runs r JOIN points p "
+                                             "USING(point) ORDER BY run")) {
+    const auto cut = r.rfind('|', r.size() - 2);
+    out.push_back(r.substr(0, cut + 1) + sweep::fnv1a_hex(r.substr(cut + 1, r.size() - cut - 2)) + "|");
   }
-  sqlite3_finalize(s);
-  sqlite3_close(h);
   return out;
 }
 
@@ -75,19 +65,11 @@ TEST(Calibrate, MeetsATargetMadeAtKnownParametersWithin40Runs) {
   EXPECT_EQ(j["seed_to_seed"]["dof"].get<int>(), 3);
   // The search goes where the target is met: its proposed runs meet all eight moments
   // far more often than the space-filling start's (13 of 25 against 2 of 15 when written).
-  sqlite3* h = nullptr;
-  ASSERT_EQ(sqlite3_open_v2((d / "cal/catalogue.sqlite").c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
   auto fraction = [&](const std::string& origin) {
-    sqlite3_stmt* q = nullptr;
-    sqlite3_prepare_v2(h, ("SELECT avg(r.model_order = 8) FROM runs r JOIN points p USING(point) WHERE p.origin = '" +
-                           origin + "'").c_str(), -1, &q, nullptr);
-    sqlite3_step(q);
-    const double f = sqlite3_column_double(q, 0);
-    sqlite3_finalize(q);
-    return f;
+    return std::stod(query_rows(d / "cal/catalogue.sqlite", "SELECT avg(r.model_order = 8) FROM runs r JOIN points p "
+                                                            "USING(point) WHERE p.origin = '" + origin + "'").front());
   };
   const double start = fraction("design"), proposed = fraction("proposed");
-  sqlite3_close(h);
   std::printf("runs meeting all eight moments: start %.2f, proposed %.2f\n", start, proposed);
   EXPECT_GT(proposed, 2 * start);
   EXPECT_TRUE(std::filesystem::exists(d / "cal/calibration/model_order.png"));

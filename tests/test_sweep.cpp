@@ -2,7 +2,6 @@
 // pool, failing runs, bad plans (docs/sweep-format.md).
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sqlite3.h>
 
 #include <chrono>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <thread>
 
 #include "sweep/plan.hpp"
+#include "test_catalogue.hpp"
 #include "test_io.hpp"
 
 namespace millsim::test {
@@ -34,39 +34,14 @@ void write(const std::string& path, const std::string& text) { std::ofstream(pat
 
 // The catalogue's rows without what depends on the clock or the machine.
 std::vector<std::string> rows(const std::string& db) {
-  sqlite3* h = nullptr;
-  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  sqlite3_stmt* s = nullptr;
-  sqlite3_prepare_v2(h,
-                     "SELECT run, point, seed, status, overrides, scene_hash, measure, verdict, model_order, overlaps, "
-                     "objective FROM runs ORDER BY run",
-                     -1, &s, nullptr);
-  std::vector<std::string> out;
-  while (sqlite3_step(s) == SQLITE_ROW) {
-    std::string r;
-    for (int c = 0; c < 11; ++c) {
-      const unsigned char* t = sqlite3_column_text(s, c);
-      r += (t ? reinterpret_cast<const char*>(t) : "NULL") + std::string("|");
-    }
-    out.push_back(r);
-  }
-  sqlite3_finalize(s);
-  sqlite3_close(h);
-  return out;
+  return query_rows(db, "SELECT run, point, seed, status, overrides, scene_hash, measure, verdict, model_order, "
+                        "overlaps, objective FROM runs ORDER BY run");
 }
 
+// -1 while the catalogue does not exist yet.
 int count(const std::string& db, const std::string& where) {
-  sqlite3* h = nullptr;
-  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) return -1;
-  sqlite3_busy_timeout(h, 5000);
-  sqlite3_stmt* s = nullptr;
-  int n = -1;
-  if (sqlite3_prepare_v2(h, ("SELECT count(*) FROM runs WHERE " + where).c_str(), -1, &s, nullptr) == SQLITE_OK &&
-      sqlite3_step(s) == SQLITE_ROW)
-    n = sqlite3_column_int(s, 0);
-  sqlite3_finalize(s);
-  sqlite3_close(h);
-  return n;
+  const auto r = query_rows(db, "SELECT count(*) FROM runs WHERE " + where);
+  return r.empty() ? -1 : std::stoi(r.front());
 }
 
 TEST(SweepDesign, GridVariesTheLastFactorFastestAndSobolGrowsByPrefix) {
