@@ -357,6 +357,74 @@ TEST_F(LabImport, MissingFolderIsNamed) {
   }
 }
 
+// ---- torque.csv and gyro_range (optional) ------------------------------------
+
+TEST_F(LabImport, TorqueCsvIsReadWithItsParts) {
+  // Per-part columns in any order, an extra text column, a comment line.
+  write("torque.csv",
+        "# shaft torque logger, N m\n"
+        "t,torque_back,torque,status,torque_shell\n"
+        "0.00,0.5,10,ok,9.5\n"
+        "0.01,0.25,11,ok,10.75\n"
+        "0.02,1,12,ok,11\n");
+  const auto s = import_lab(dir.string());
+  ASSERT_TRUE(s.drive_torque);
+  const auto& d = *s.drive_torque;
+  EXPECT_EQ(d.source, "torque.csv");
+  EXPECT_EQ(d.t, (std::vector<double>{0.00, 0.01, 0.02}));
+  EXPECT_EQ(d.torque, (std::vector<double>{10, 11, 12}));
+  ASSERT_EQ(d.part_names, (std::vector<std::string>{"back", "shell"}));  // header order
+  EXPECT_EQ(d.part_torque[0], (std::vector<double>{0.5, 0.25, 1}));
+  EXPECT_EQ(d.part_torque[1], (std::vector<double>{9.5, 10.75, 11}));
+}
+
+TEST_F(LabImport, TorqueCsvIsOptionalAndMayHaveNoParts) {
+  EXPECT_FALSE(import_lab(dir.string()).drive_torque);
+  write("torque.csv", "t,torque\n0,10\n0.01,11\n");
+  const auto s = import_lab(dir.string());
+  ASSERT_TRUE(s.drive_torque);
+  EXPECT_TRUE(s.drive_torque->part_names.empty());
+  EXPECT_EQ(s.drive_torque->torque, (std::vector<double>{10, 11}));
+}
+
+TEST_F(LabImport, BadTorqueRowIsRefusedWithFileAndLine) {
+  write("torque.csv", "t,torque,torque_shell\n0,10,9\n# a comment moves nothing\n0.01,10.5,9x\n");
+  expect_error("torque.csv:4:", "column 'torque_shell': '9x' is not a number");
+  write("torque.csv", "t,torque\n0,10\n0.02,10\n0.01,10\n");
+  expect_error("torque.csv:4:", "time does not increase");
+  write("torque.csv", "t,torque\n0,10\n0.01,10\n0.9,10\n");
+  expect_error("torque.csv:4:", "gap of 0.89 s");
+  write("torque.csv", "t,torque_shell\n0,10\n0.01,10\n");
+  expect_error("torque.csv:1:", "missing column 'torque'");
+  write("torque.csv", "t,torque,torque_\n0,10,1\n0.01,10,1\n");
+  expect_error("torque.csv: ", "column 'torque_' names no part");
+  write("torque.csv", "t,torque\n0,10\n");
+  expect_error("torque.csv: ", "at least 2");
+}
+
+TEST_F(LabImport, TorqueLookAlikeIsNotSkippedSilently) {
+  write("Torque.csv", "t,torque\n0,10\n0.01,11\n");
+  expect_error("Torque.csv: ", "'torque.csv'");
+}
+
+TEST_F(LabImport, GyroRangeIsOptionalAndChecked) {
+  EXPECT_FALSE(import_lab(dir.string()).gyro_range);
+  write("meta.toml", std::string(kMeta) + "gyro_range = 5.23\n");
+  const auto s = import_lab(dir.string());
+  ASSERT_TRUE(s.gyro_range);
+  EXPECT_DOUBLE_EQ(*s.gyro_range, 5.23);
+  EXPECT_EQ(s.gyro_range_source, "meta");
+  write("meta.toml", std::string(kMeta) + "gyro_range = 0\n");
+  expect_error("meta.toml:8: gyro_range", "> 0");
+  write("meta.toml", std::string(kMeta) + "gyro_range = \"5.23\"\n");
+  expect_error("meta.toml:8: gyro_range", "number");
+  // The others stay required.
+  std::string meta = kMeta;
+  meta.erase(meta.find("camera_rate"));
+  write("meta.toml", meta + "gyro_range = 5.23\n");
+  expect_error("meta.toml: camera_rate: missing", "Hz");
+}
+
 // ---- the CSV reader on its own -------------------------------------------------
 
 TEST_F(LabImport, CsvReaderKeepsAskedColumnsInAskedOrder) {

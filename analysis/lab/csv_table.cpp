@@ -1,5 +1,6 @@
 #include "lab/csv_table.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -44,7 +45,8 @@ std::string join(const std::vector<std::string>& names) {
   throw InputError(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + what);
 }
 
-CsvTable read_csv(const std::string& path, const std::vector<std::string>& required_columns) {
+CsvTable read_csv(const std::string& path, const std::vector<std::string>& required_columns,
+                  const std::string& optional_prefix) {
 
   // An ifstream opens a directory without complaint on Linux, so ask first.
   std::error_code ec;
@@ -81,7 +83,12 @@ CsvTable read_csv(const std::string& path, const std::vector<std::string>& requi
           if (seen == fields[i]) fail_at(path, line_no, "column '" + seen + "' appears twice in the header");
         header.emplace_back(fields[i]);
       }
-      const std::vector<std::string>& wanted = required_columns.empty() ? header : required_columns;
+      std::vector<std::string> wanted = required_columns.empty() ? header : required_columns;
+      if (!optional_prefix.empty() && !required_columns.empty())
+        for (const auto& name : header)
+          if (name.rfind(optional_prefix, 0) == 0 &&
+              std::find(required_columns.begin(), required_columns.end(), name) == required_columns.end())
+            wanted.push_back(name);
       for (const auto& name : wanted) {
         std::size_t i = 0;
         while (i < header.size() && header[i] != name) ++i;

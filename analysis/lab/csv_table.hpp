@@ -31,7 +31,11 @@ struct CsvTable {
 // Every parsed cell must be a finite number; NaN and inf are refused, since a
 // dropped sample written as NaN would otherwise be averaged over downstream.
 // A header with no rows is not an error here: the caller decides how many it needs.
-CsvTable read_csv(const std::string& path, const std::vector<std::string>& required_columns);
+// Columns whose names start with `optional_prefix` (when not empty) are parsed too,
+// after the required ones in header order: a file's per-part columns (torque_shell)
+// are known only from its header.
+CsvTable read_csv(const std::string& path, const std::vector<std::string>& required_columns,
+                  const std::string& optional_prefix = "");
 
 // Throws the InputError above: "FILE:LINE: what", or "FILE: what" when line <= 0.
 // Shared so that checks made after reading (time order, units) read the same.

@@ -28,7 +28,9 @@ void write3(const fs::path& p, const char* header, const measure::TimeSeries3& s
 
 }  // namespace
 
-void export_lab(const measure::BodySeries& b, const std::string& folder) {
+void export_lab(const measure::BodySeries& b, const std::string& folder, const ExportOptions& opt) {
+  if (opt.gyro_range_known && !b.gyro_range)
+    throw InputError(b.source + ": --gyro-range-known: the run's gyro has no range (instrumented.gyro.saturate is off)");
   const fs::path tmp = folder + ".tmp-" + std::to_string(::getpid());
   fs::remove_all(tmp);
   fs::create_directories(tmp);
@@ -41,6 +43,7 @@ void export_lab(const measure::BodySeries& b, const std::string& folder) {
       std::fprintf(f, "%s[%.17g, %.17g, %.17g]", r ? ", " : "", b.inertia(r, 0), b.inertia(r, 1), b.inertia(r, 2));
     std::fprintf(f, "]\nmill_radius = %.17g\nmill_speed_percent = %.17g\nlifters = %d\ncamera_rate = %.17g\n",
                  b.mill_radius, b.mill_speed_percent, b.lifters, b.camera_rate);
+    if (opt.gyro_range_known) std::fprintf(f, "gyro_range = %.17g\n", *b.gyro_range);
     std::fclose(f);
   }
   write3(tmp / "gyro.csv", "t,wx,wy,wz", b.gyro, 3);
@@ -60,6 +63,20 @@ void export_lab(const measure::BodySeries& b, const std::string& folder) {
     std::fprintf(f, "t,T\n");
     for (std::size_t k = 0; k < b.temperature->size(); ++k)
       std::fprintf(f, "%.17g,%.17g\n", (*b.temperature_t)[k], (*b.temperature)[k]);
+    std::fclose(f);
+  }
+  if (b.drive_torque) {
+    const measure::DriveTorque& d = *b.drive_torque;
+    std::FILE* f = std::fopen((tmp / "torque.csv").c_str(), "w");
+    if (!f) throw std::runtime_error((tmp / "torque.csv").string() + ": cannot write");
+    std::fprintf(f, "t,torque");
+    for (const auto& p : d.part_names) std::fprintf(f, ",torque_%s", p.c_str());
+    std::fprintf(f, "\n");
+    for (std::size_t k = 0; k < d.t.size(); ++k) {
+      std::fprintf(f, "%.17g,%.17g", d.t[k], d.torque[k]);
+      for (const auto& p : d.part_torque) std::fprintf(f, ",%.17g", p[k]);
+      std::fprintf(f, "\n");
+    }
     std::fclose(f);
   }
   fs::remove_all(folder);

@@ -8,7 +8,16 @@
 
 namespace millsim::lab {
 
-// Writes into `folder` (created; written under a temporary name and renamed when complete).
-void export_lab(const measure::BodySeries& b, const std::string& folder);
+struct ExportOptions {
+  // Write the gyro's range to meta.toml as gyro_range. Off by default: a lab that does
+  // not know its range is the usual case, and measure then estimates it from the data.
+  // On, the run's gyro must have a range (it saturates); InputError otherwise.
+  bool gyro_range_known = false;
+};
+
+// Writes into `folder` (created; written under a temporary name and renamed when
+// complete): meta.toml, gyro.csv, track.csv, and accel.csv, temperature.csv and
+// torque.csv (with a torque_PART column per mill part) where the series has them.
+void export_lab(const measure::BodySeries& b, const std::string& folder, const ExportOptions& opt = {});
 
 }  // namespace millsim::lab

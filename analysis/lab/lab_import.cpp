@@ -50,7 +50,7 @@ std::string approx(double v) {
 // ---- meta.toml ------------------------------------------------------------
 
 const char* const kMetaKeys[] = {"body", "mass", "inertia", "mill_radius", "mill_speed_percent", "lifters",
-                                 "camera_rate"};
+                                 "camera_rate", "gyro_range"};
 
 struct Meta {
   std::string file;
@@ -110,7 +110,8 @@ void read_meta(const Meta& m, measure::BodySeries& s) {
   }
   if (unknown)
     m.fail(unknown, unknown_key,
-           "unknown key (meta.toml has body, mass, inertia, mill_radius, mill_speed_percent, lifters, camera_rate)");
+           "unknown key (meta.toml has body, mass, inertia, mill_radius, mill_speed_percent, lifters, camera_rate; "
+           "optional: gyro_range)");
 
   {
     const toml::node& n = m.need("body", "a string, the body's name");
@@ -160,6 +161,12 @@ void read_meta(const Meta& m, measure::BodySeries& s) {
     s.lifters = static_cast<int>(*v);
   }
   s.camera_rate = m.number("camera_rate", "Hz, > 0, the tracker's frame rate", 0);
+  // The one optional key: a lab that does not know its gyro's range says nothing, and
+  // the clip fraction is then estimated from the data (measure/gyro_clip.hpp).
+  if (m.root.get("gyro_range")) {
+    s.gyro_range = m.number("gyro_range", "rad/s, > 0, the gyro's range per axis", 0);
+    s.gyro_range_source = "meta";
+  }
 }
 
 // ---- the CSV files ----------------------------------------------------------
@@ -200,7 +207,7 @@ Vec3 vec(const std::vector<double>& row, std::size_t first) { return Vec3(row[fi
 // temperature.txt), the data would otherwise be skipped as "absent" without a word.
 // Where the exact name exists, look-alikes (gyro.xlsx kept beside it) are left alone.
 void reject_near_misses(const fs::path& folder) {
-  static const char* const known[] = {"meta.toml", "gyro.csv", "track.csv", "accel.csv", "temperature.csv"};
+  static const char* const known[] = {"meta.toml", "gyro.csv", "track.csv", "accel.csv", "temperature.csv", "torque.csv"};
   auto lower = [](std::string s) {
     for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return s;
@@ -293,6 +300,25 @@ measure::BodySeries import_lab(const std::string& folder, const ImportOptions& o
     });
     s.temperature_t = std::move(tt);
     s.temperature = std::move(T);
+  }
+  if (fs::exists(file("torque.csv"), ec)) {
+    const std::string f = file("torque.csv");
+    const std::string prefix = "torque_";
+    const CsvTable t = read_csv(f, {"t", "torque"}, prefix);
+    measure::DriveTorque d;
+    d.source = "torque.csv";
+    for (std::size_t j = 2; j < t.columns.size(); ++j) {
+      d.part_names.push_back(t.columns[j].substr(prefix.size()));
+      if (d.part_names.back().empty())
+        fail_at(f, 0, "column 'torque_' names no part (per-part columns are torque_PART, e.g. torque_shell)");
+    }
+    d.part_torque.resize(d.part_names.size());
+    check_rows(f, t, opt.max_gap_s, [&](std::size_t i, int) {
+      d.t.push_back(t.rows[i][0]);
+      d.torque.push_back(t.rows[i][1]);
+      for (std::size_t p = 0; p < d.part_names.size(); ++p) d.part_torque[p].push_back(t.rows[i][2 + p]);
+    });
+    s.drive_torque = std::move(d);
   }
   return s;
 }

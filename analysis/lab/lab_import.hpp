@@ -25,8 +25,8 @@ struct ImportOptions {
   double max_temperature_gap_s = 10.0;
 };
 
-// Reads FOLDER/meta.toml, gyro.csv, track.csv and, if present, accel.csv and
-// temperature.csv. Throws InputError on anything it cannot take as it is;
+// Reads FOLDER/meta.toml, gyro.csv, track.csv and, if present, accel.csv,
+// temperature.csv and torque.csv. Throws InputError on anything it cannot take as it is;
 // std::invalid_argument if an option is not > 0.
 measure::BodySeries import_lab(const std::string& folder, const ImportOptions& opt = {});
 

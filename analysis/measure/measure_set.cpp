@@ -9,9 +9,12 @@
 #include "io/h5file.hpp"
 #include "lab/lab_import.hpp"
 #include "measure/charge_motion.hpp"
+#include "measure/drive_torque.hpp"
+#include "measure/gyro_clip.hpp"
 #include "measure/run_reader.hpp"
 #include "measure/spectrum.hpp"
 #include "measure/summary.hpp"
+#include "measure/track_zones.hpp"
 
 namespace millsim::measure {
 namespace fs = std::filesystem;
@@ -115,12 +118,34 @@ MeasureSet load_measure_set(const std::string& spec, const LoadOptions& opt) {
           "from /instrumented/BODY/angular_velocity_body: the body's own spin, without the gyro's noise and range";
     }
   }
-  if (meta["kind"] == "run") {
+  // Features of the track, the gyro and the drive torque: computed from the BodySeries
+  // alone, so a run and its export as a lab folder give the same numbers.
+  const BodySeries& b = *set.series;
+  set.summary["zones"] = to_json(track_zones(b, mo.from, mo.to, mo.g));
+  set.summary["track_profile"] = to_json(track_profile(b, mo.from, mo.to));
+  set.summary["gyro_clip"] = to_json(gyro_clip(b, mo.from, mo.to));
+  const bool is_run = meta["kind"] == "run";
+  if (!b.drive_torque) {
+    const char* missing = is_run ? "no /mill/torque" : "no torque.csv";
+    set.summary["drive_torque"] = {{"error", missing}};
+    set.summary["drive_torque_spectrum"] = {{"error", missing}};
+  } else {
     try {
-      set.summary["drive_torque_spectrum"] = to_json(torque_spectrum(file, mo.from));
+      set.summary["drive_torque"] = to_json(drive_torque_mean(b, mo.from, mo.to));
+    } catch (const InputError& e) {
+      set.summary["drive_torque"] = {{"error", e.what()}};
+    }
+    // A run records its steady speed; a lab folder has only the speed in percent of N_c.
+    const double f_mill = (is_run ? omega : b.mill_speed_percent / 100.0 * std::sqrt(mo.g / b.mill_radius)) / (2 * M_PI);
+    try {
+      set.summary["drive_torque_spectrum"] =
+          to_json(torque_spectrum(b.drive_torque->t, b.drive_torque->torque, f_mill, b.lifters, mo.from,
+                                  is_run ? file : (fs::path(file) / "torque.csv").string()));
     } catch (const InputError& e) {
       set.summary["drive_torque_spectrum"] = {{"error", e.what()}};
     }
+  }
+  if (is_run) {
     try {
       set.summary["charge_motion"] = to_json(charge_motion(file, mo.from));
     } catch (const InputError& e) {

@@ -60,6 +60,16 @@ BodySeries read_run(const std::string& path, const std::string& body) {
   b.mill_speed_percent = f.attr_double("/mill", "speed_percent_critical");
   b.lifters = static_cast<int>(f.attr_int("/mill", "lifters"));
   b.gyro = series(f, g + "/gyro/time", g + "/gyro/measured", 3);
+  // The writer records range 0 when the gyro does not saturate: then there is no range
+  // to clip at. Files from before the attribute have none either.
+  try {
+    const double range = f.attr_double(g + "/gyro", "range");
+    if (range > 0) {
+      b.gyro_range = range;
+      b.gyro_range_source = "scene";
+    }
+  } catch (const std::exception&) {
+  }
   b.track = series(f, g + "/camera/time", g + "/camera/position", 2);
   const std::string truth = "/instrumented/" + name;
   if (f.has(truth + "/angular_velocity_body"))
@@ -79,6 +89,22 @@ BodySeries read_run(const std::string& path, const std::string& body) {
   if (f.has(g + "/temperature/kelvin")) {
     b.temperature_t = f.read(g + "/temperature/time");
     b.temperature = f.read(g + "/temperature/kelvin");
+  }
+  if (f.has("/mill/torque")) {
+    DriveTorque d;
+    d.source = "run";
+    d.t = f.read("/time");
+    d.torque = f.read("/mill/torque");
+    if (d.torque.size() != d.t.size()) throw InputError(path + ": /mill/torque and /time differ in length");
+    if (f.has("/mill/parts"))
+      for (const auto& p : f.read_strings("/mill/parts")) {
+        const std::string ds = "/mill/part_loads/" + p + "/torque";
+        if (!f.has(ds)) continue;  // runs from before the part loads
+        d.part_names.push_back(p);
+        d.part_torque.push_back(f.read(ds));
+        if (d.part_torque.back().size() != d.t.size()) throw InputError(path + ": " + ds + " and /time differ in length");
+      }
+    b.drive_torque = std::move(d);
   }
   return b;
 }

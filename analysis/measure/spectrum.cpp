@@ -11,19 +11,24 @@ namespace millsim::measure {
 
 Spectrum torque_spectrum(const std::string& run, double from) {
   io::H5Reader f(run);
-  const std::vector<double> t = f.read("/time"), tau = f.read("/mill/torque");
+  return torque_spectrum(f.read("/time"), f.read("/mill/torque"), f.attr_double("/mill", "omega_steady") / (2 * M_PI),
+                         static_cast<int>(f.attr_int("/mill", "lifters")), from, run);
+}
+
+Spectrum torque_spectrum(const std::vector<double>& t, const std::vector<double>& tau, double f_mill, int lifters,
+                         double from, const std::string& source) {
   Spectrum s;
-  s.f_mill = f.attr_double("/mill", "omega_steady") / (2 * M_PI);
-  s.lifters = static_cast<int>(f.attr_int("/mill", "lifters"));
+  s.f_mill = f_mill;
+  s.lifters = lifters;
   std::vector<double> x;
   for (std::size_t k = 0; k < t.size(); ++k)
     if (t[k] >= from) x.push_back(tau[k]);
-  if (x.size() < 64 || s.f_mill <= 0) throw InputError(run + ": too little driven time for a torque spectrum");
+  if (x.size() < 64 || s.f_mill <= 0) throw InputError(source + ": too little driven time for a torque spectrum");
   const double dt = (t.back() - t.front()) / (t.size() - 1);
   // Welch: Hann-windowed segments of 8 mill revolutions, half overlapping, periodograms
   // averaged -- a raw periodogram of a granular torque is too noisy to show its peaks.
   const std::size_t seg = std::min<std::size_t>(x.size(), static_cast<std::size_t>(8.0 / (s.f_mill * dt)));
-  if (seg < 64) throw InputError(run + ": the output rate is too low for a torque spectrum");
+  if (seg < 64) throw InputError(source + ": the output rate is too low for a torque spectrum");
   std::vector<double> w(seg), buf(seg), power(seg / 2 + 1, 0.0);
   double wsum = 0;
   for (std::size_t k = 0; k < seg; ++k) {

@@ -17,9 +17,14 @@ struct Spectrum {
   int segments = 0;                     // Welch segments averaged
 };
 
-// Reads /time, /mill/torque and /mill attributes from a run; uses t >= from.
-// Welch (8-revolution Hann segments, half overlap) with FFTW; peaks are the largest
-// bin within +-10 % of each harmonic.
+// From a drive-torque series (a run's /mill/torque, a lab's torque.csv) at a steady
+// sampling step, for t >= from; f_mill in Hz. Welch (8-revolution Hann segments, half
+// overlap) with FFTW; peaks are the largest bin within +-10 % of each harmonic.
+// `source` names the data in the InputError when there is too little of it.
+Spectrum torque_spectrum(const std::vector<double>& t, const std::vector<double>& torque, double f_mill, int lifters,
+                         double from, const std::string& source);
+
+// The same from a run file: /time, /mill/torque and the /mill attributes.
 Spectrum torque_spectrum(const std::string& run, double from);
 
 nlohmann::json to_json(const Spectrum& s);
