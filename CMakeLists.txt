@@ -60,16 +60,23 @@ target_include_directories(millsim_sweep PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(millsim_sweep PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 target_link_libraries(millsim_sweep PUBLIC millsim_analysis SQLite::SQLite3 MPI::MPI_C PkgConfig::NLOPT PRIVATE PkgConfig::TOMLPP)
 
+# The sim-to-real gap diagnosis (docs/diagnosis.md): effects, their response library
+# through the sweep engine, the fit and the report.
+file(GLOB MILLSIM_DIAGNOSE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/diagnose/*.cpp)
+add_library(millsim_diagnose OBJECT ${MILLSIM_DIAGNOSE_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/empty.cpp)
+target_compile_definitions(millsim_diagnose PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+target_link_libraries(millsim_diagnose PUBLIC millsim_sweep PRIVATE PkgConfig::TOMLPP)
+
 file(GLOB MILLSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)
 add_executable(millsim ${MILLSIM_APP_SOURCES})
-target_link_libraries(millsim PRIVATE millsim_sweep millsim_render millsim_analysis millsim_core PkgConfig::TOMLPP)
+target_link_libraries(millsim PRIVATE millsim_diagnose millsim_sweep millsim_render millsim_analysis millsim_core PkgConfig::TOMLPP)
 
 enable_testing()
 find_package(GTest REQUIRED)
 file(GLOB MILLSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(millsim_tests ${MILLSIM_TEST_SOURCES})
 target_include_directories(millsim_tests PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(millsim_tests PRIVATE millsim_sweep millsim_render millsim_analysis millsim_core GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES} PkgConfig::TOMLPP)
+target_link_libraries(millsim_tests PRIVATE millsim_diagnose millsim_sweep millsim_render millsim_analysis millsim_core GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES} PkgConfig::TOMLPP)
 target_compile_definitions(millsim_tests PRIVATE MILLSIM_BINARY="$<TARGET_FILE:millsim>")
 add_dependencies(millsim_tests millsim)
 include(GoogleTest)

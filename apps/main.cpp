@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   millsim::apps::add_sweep_command(app);
   millsim::apps::add_sweep_report_command(app);
   millsim::apps::add_calibrate_command(app);
+  millsim::apps::add_diagnose_command(app);
+  millsim::apps::add_diagnose_blind_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

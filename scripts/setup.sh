@@ -6,6 +6,7 @@ PKGS=(g++ cmake pkg-config libbullet-dev libeigen3-dev libassimp-dev libhdf5-dev
       libgtest-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev gnuplot-nox libfftw3-dev libpng-dev libosmesa6-dev fonts-dejavu-core
       libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
       libsqlite3-dev sqlite3 libopenmpi-dev openmpi-bin libnlopt-dev libboost-dev  # sweeps: catalogue, MPI, surrogate search, Sobol
+      chromium  # headless: tests/test_diagnose_report.cpp renders the diagnosis report
       python3-paraview)  # ParaView's XDMF reader for tests/test_xdmf.cpp (python3-vtk9 has none)
 missing=()
 for p in "${PKGS[@]}"; do

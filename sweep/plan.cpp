@@ -47,7 +47,15 @@ std::string toml_text(const nlohmann::json& v) {
 
 std::vector<std::string> run_overrides(const SweepPlan& plan, const Point& p, std::int64_t seed) {
   std::vector<std::string> o = plan.sets;
-  for (std::size_t i = 0; i < plan.factors.size(); ++i) o.push_back(plan.factors[i].key + "=" + toml_text(p.values[i]));
+  for (std::size_t i = 0; i < plan.factors.size(); ++i) {
+    // A compound value (built in code, never read from a plan file) carries its own
+    // overrides: one diagnosis effect is a model switch plus a strength.
+    if (p.values[i].is_object()) {
+      for (const auto& s : p.values[i].at("set")) o.push_back(s.get<std::string>());
+      continue;
+    }
+    o.push_back(plan.factors[i].key + "=" + toml_text(p.values[i]));
+  }
   if (plan.keep == Keep::Reduced) o.push_back("output.charge=\"none\"");
   o.push_back("simulation.seed=" + std::to_string(seed));
   return o;

@@ -33,9 +33,9 @@ std::string quote(const std::string& s) {
   return out + "\"";
 }
 
-void run(const Scratch& sc, const std::string& script, const std::string& png) {
+void run(const Scratch& sc, const std::string& script, const std::string& png, const std::string& size = "900,650") {
   const fs::path sp = sc.dir / "plot.gp", tmp = png + ".tmp.png";
-  std::ofstream(sp) << "set terminal pngcairo size 900,650 enhanced font 'DejaVu Sans,11'\nset output "
+  std::ofstream(sp) << "set terminal pngcairo size " << size << " enhanced font 'DejaVu Sans,11'\nset output "
                     << quote(tmp.string()) << "\n" << script;
   const std::string cmd = "gnuplot " + quote(sp.string()) + " 2> " + quote((sc.dir / "err").string());
   if (std::system(cmd.c_str()) != 0) {
@@ -162,6 +162,72 @@ void heat_map(const std::string& png, const std::string& title, const std::strin
     script += "set object 1 circle at 0,0 size " + std::to_string(circle_radius) + " fs empty border lc rgb 'black' front\n";
   script += "plot " + quote(data.string()) + " using 1:2:3 with image notitle\n";
   run(sc, script, png);
+}
+
+void category_plot(const std::string& png, const std::string& title, const std::string& ylabel,
+                   const std::vector<std::string>& categories, const std::vector<CategorySeries>& series,
+                   const Band* band) {
+  Scratch sc;
+  const std::size_t n = categories.size();
+  // Wide enough that every measurand's name stays legible under its point.
+  const int width = std::max(900, static_cast<int>(60 + 26 * n));
+  std::string script = "set title " + quote(title) + " noenhanced\nset ylabel " + quote(ylabel) +
+                       " noenhanced\nset grid ytics\nset key outside top center horizontal\nset bmargin 12\n"
+                       "set xtics rotate by -60 left noenhanced font ',9'\nset xrange [-0.7:" +
+                       std::to_string(static_cast<double>(n) - 0.3) + "]\n";
+  script += "set xtics (";
+  for (std::size_t i = 0; i < n; ++i) script += (i ? ", " : "") + quote(categories[i]) + " " + std::to_string(i);
+  script += ")\n";
+  if (band) {
+    script += "set object 1 rect from graph 0, first " + std::to_string(band->lo) + " to graph 1, first " +
+              std::to_string(band->hi) + " fc rgb '#808080' fs transparent solid 0.2 noborder behind\n";
+    script += "set arrow 1 from graph 0, first " + std::to_string(band->value) + " to graph 1, first " +
+              std::to_string(band->value) + " nohead dt 2 lw 1 lc rgb '#404040'\n";
+  }
+  const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
+  script += "plot ";
+  const double step = series.size() > 1 ? 0.5 / static_cast<double>(series.size() - 1) : 0;
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const fs::path data = sc.dir / ("c" + std::to_string(k) + ".dat");
+    std::ofstream d(data);
+    d.precision(10);
+    const CategorySeries& e = series[k];
+    const double off = series.size() > 1 ? -0.25 + step * static_cast<double>(k) : 0;
+    for (std::size_t i = 0; i < e.y.size() && i < n; ++i)
+      if (std::isfinite(e.y[i])) d << static_cast<double>(i) + off << " " << e.y[i] << " " << e.lo[i] << " " << e.hi[i] << "\n";
+    script += (k ? ", " : "") + quote(data.string()) + " using 1:2:3:4 with yerrorbars pt 7 ps 0.8 lc rgb '" +
+              colours[k % 5] + "' title " + quote(e.title) + " noenhanced";
+  }
+  if (band) script += ", keyentry with lines dt 2 lw 1 lc rgb '#404040' title " + quote(band->title) + " noenhanced";
+  script += "\n";
+  run(sc, script, png, std::to_string(width) + ",650");
+}
+
+void matrix_plot(const std::string& png, const std::string& title, const std::string& xlabel, const std::string& ylabel,
+                 const std::vector<std::string>& rows, const std::vector<std::string>& cols,
+                 const std::vector<std::vector<double>>& v) {
+  Scratch sc;
+  const fs::path data = sc.dir / "m.dat";
+  {
+    std::ofstream d(data);
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      for (std::size_t j = 0; j < cols.size(); ++j) d << j << " " << i << " " << v[i][j] << "\n";
+  }
+  const int side = std::max(700, static_cast<int>(240 + 34 * std::max(rows.size(), cols.size())));
+  std::string script = "set title " + quote(title) + " noenhanced\nset xlabel " + quote(xlabel) +
+                       " noenhanced\nset ylabel " + quote(ylabel) +
+                       " noenhanced\nunset key\nset palette defined (0 '#ffffff', 1 '#6baed6', 2 '#08306b')\n"
+                       "set xtics rotate by -60 left noenhanced font ',9'\nset ytics noenhanced font ',9'\nset bmargin 10\n";
+  script += "set xrange [-0.5:" + std::to_string(static_cast<double>(cols.size()) - 0.5) + "]\nset yrange [" +
+            std::to_string(static_cast<double>(rows.size()) - 0.5) + ":-0.5]\n";
+  script += "set xtics (";
+  for (std::size_t j = 0; j < cols.size(); ++j) script += (j ? ", " : "") + quote(cols[j]) + " " + std::to_string(j);
+  script += ")\nset ytics (";
+  for (std::size_t i = 0; i < rows.size(); ++i) script += (i ? ", " : "") + quote(rows[i]) + " " + std::to_string(i);
+  script += ")\n";
+  script += "plot " + quote(data.string()) + " using 1:2:3 with image, " + quote(data.string()) +
+            " using 1:2:($3 > 0 ? sprintf('%g', $3) : '') with labels font ',9'\n";
+  run(sc, script, png, std::to_string(side) + "," + std::to_string(side));
 }
 
 }  // namespace millsim::plots

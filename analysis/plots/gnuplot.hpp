@@ -39,6 +39,22 @@ void error_plot(const std::string& png, const std::string& title, const std::str
                 const std::string& ylabel, const std::vector<ErrorPoints>& series, const Band* band = nullptr,
                 bool log_x = false);
 
+// Values with vertical 95 % intervals per named category (a diagnosis's measurands),
+// several series side by side, the names under the axis.
+struct CategorySeries {
+  std::string title;
+  std::vector<double> y, lo, hi;  // NaN y: no point for that category
+};
+void category_plot(const std::string& png, const std::string& title, const std::string& ylabel,
+                   const std::vector<std::string>& categories, const std::vector<CategorySeries>& series,
+                   const Band* band = nullptr);
+
+// A matrix of numbers with labelled rows and columns (a confusion matrix), each cell
+// shaded and, when not zero, printed.
+void matrix_plot(const std::string& png, const std::string& title, const std::string& xlabel, const std::string& ylabel,
+                 const std::vector<std::string>& rows, const std::vector<std::string>& cols,
+                 const std::vector<std::vector<double>>& v);
+
 struct Grid {
   int nx = 0, ny = 0;
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;

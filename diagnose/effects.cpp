@@ -1,0 +1,142 @@
+#include "diagnose/effects.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "core/error.hpp"
+#include "scene/table_reader.hpp"
+
+namespace millsim::diagnose {
+
+namespace {
+
+double t_of(const Effect& e, double s) { return e.log ? std::log(s) : s; }
+
+}  // namespace
+
+double axis(const Effect& e, double s) {
+  const double t0 = t_of(e, e.null_value);
+  const double far = std::abs(t_of(e, e.lo) - t0) > std::abs(t_of(e, e.hi) - t0) ? t_of(e, e.lo) : t_of(e, e.hi);
+  return (t_of(e, s) - t0) / (far - t0);
+}
+
+double strength_at(const Effect& e, double x) {
+  const double t0 = t_of(e, e.null_value);
+  const double far = std::abs(t_of(e, e.lo) - t0) > std::abs(t_of(e, e.hi) - t0) ? t_of(e, e.lo) : t_of(e, e.hi);
+  const double t = t0 + x * (far - t0);
+  return e.log ? std::exp(t) : t;
+}
+
+std::string strength_text(const Effect& e, double s) {
+  char b[64];
+  if (e.integer) std::snprintf(b, sizeof b, "%lld", static_cast<long long>(std::llround(s)));
+  else std::snprintf(b, sizeof b, "%.17g", s);
+  std::string t = b;
+  // TOML reads "1" as an integer; a float key needs the decimal point.
+  if (!e.integer && t.find_first_of(".eEn") == std::string::npos) t += ".0";
+  return t;
+}
+
+std::vector<std::string> effect_overrides(const Effect& e, double s) {
+  std::vector<std::string> o;
+  const std::string v = strength_text(e, s);
+  for (std::string x : e.sets) {
+    for (std::size_t k; (k = x.find("{s}")) != std::string::npos;) x.replace(k, 3, v);
+    o.push_back(x);
+  }
+  return o;
+}
+
+std::vector<double> library_strengths(const Effect& e, int levels) {
+  std::vector<double> s;
+  const double a = t_of(e, e.lo), b = t_of(e, e.hi);
+  for (int k = 0; k < levels; ++k) {
+    const double t = levels == 1 ? b : a + (b - a) * k / (levels - 1);
+    double v = e.log ? std::exp(t) : t;
+    if (e.integer) v = std::round(v);
+    if (s.empty() || v != s.back()) s.push_back(v);
+  }
+  return s;
+}
+
+EffectsFile load_effects(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read the effects file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  toml::table root;
+  try {
+    root = toml::parse(text.str(), path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream o;
+    o << path << ":" << e.source().begin.line << ": " << e.description();
+    throw InputError(o.str());
+  }
+  SceneContext ctx;
+  ctx.source = path;
+  TableReader top(&root, "", &ctx);
+  EffectsFile f;
+  f.source = path;
+  const TableReader lib = top.table("library");
+  f.sets = lib.has("set") ? lib.strings("set") : std::vector<std::string>{};
+  for (const auto& s : f.sets)
+    if (s.find('=') == std::string::npos) lib.fail("set", "\"" + s + "\" is not key=value");
+  f.body = lib.string("body", "");
+  auto count = [&](const char* key, std::int64_t fallback, std::int64_t lo, std::int64_t hi) {
+    const std::int64_t n = lib.integer(key, fallback);
+    if (n < lo || n > hi) lib.fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return static_cast<int>(n);
+  };
+  // Two strengths are the fewest that show a curve's bend with the null; two seeds
+  // the fewest that measure the seed-to-seed spread at a point.
+  f.levels = count("levels", 3, 2, 20);
+  f.seeds = count("seeds", 2, 1, 100);
+  f.base_seeds = count("base_seeds", 8, 2, 1000);
+  std::set<std::string> names;
+  const auto effects = top.tables("effects");
+  if (effects.empty()) top.fail("effects", "the file names no [[effects]]");
+  for (std::size_t i = 0; i < effects.size(); ++i) {
+    const TableReader& r = effects[i];
+    Effect e;
+    e.name = r.string("name");
+    if (e.name.empty() || e.name == "none" || e.name == "base" || e.name.find_first_of(" ,+\"") != std::string::npos)
+      r.fail("name", "must be a word (not \"none\" or \"base\"; no spaces, commas or '+')");
+    if (!names.insert(e.name).second) r.fail("name", "\"" + e.name + "\" is named twice");
+    e.doc = r.string("doc");
+    e.unit = r.string("unit", "");
+    e.sets = r.strings("set");
+    bool uses = false;
+    for (const auto& s : e.sets) {
+      if (s.find('=') == std::string::npos) r.fail("set", "\"" + s + "\" is not key=value");
+      uses = uses || s.find("{s}") != std::string::npos;
+    }
+    if (!uses) r.fail("set", "no override uses the strength {s}");
+    e.null_value = r.number("null");
+    const toml::node* prior = r.raw("prior");
+    const toml::array* a = prior ? prior->as_array() : nullptr;
+    if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
+      r.fail("prior", "must be [lo, hi], two numbers");
+    e.lo = (*a)[0].value<double>().value();
+    e.hi = (*a)[1].value<double>().value();
+    if (!(e.hi > e.lo) || !std::isfinite(e.lo) || !std::isfinite(e.hi)) r.fail("prior", "must be [lo, hi] with hi > lo");
+    const std::string scale = r.string("scale", "linear");
+    if (scale != "linear" && scale != "log") r.fail("scale", "must be \"linear\" or \"log\"");
+    e.log = scale == "log";
+    if (e.log && !(e.lo > 0 && e.null_value > 0)) r.fail("scale", "a log scale needs a positive null and prior");
+    e.integer = r.has("integer") && r.integer("integer") != 0;
+    if (e.null_value == e.lo && e.null_value == e.hi) r.fail("prior", "must reach beyond the null");
+    // The axis is measured from the null to the prior's farther end: a null in the
+    // middle of the prior is allowed (a two-sided error), at the far end it is not.
+    if (std::abs(axis(e, e.lo)) < 1e-12 && std::abs(axis(e, e.hi)) < 1e-12) r.fail("prior", "must reach beyond the null");
+    f.effects.push_back(std::move(e));
+  }
+  reject_unknown_keys(root, ctx);
+  return f;
+}
+
+}  // namespace millsim::diagnose

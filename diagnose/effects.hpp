@@ -1,0 +1,47 @@
+#pragma once
+// The library of candidate effects a diagnosis tries (docs/diagnosis.md, The
+// effects file): each a named change to the base scene with one strength, the
+// strength at which the effect is absent (the base scene) and a prior range it is
+// fitted over and drawn from in the blind check. A user extends the file; nothing
+// here knows any effect by name.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace millsim::diagnose {
+
+struct Effect {
+  std::string name, doc, unit;
+  std::vector<std::string> sets;  // overrides; "{s}" stands for the strength
+  double null_value = 0;          // the strength at which the scene is the base scene
+  double lo = 0, hi = 0;          // prior range
+  bool log = false;               // strengths spaced (and fitted) on a log scale
+  bool integer = false;           // strengths rounded to whole numbers
+};
+
+struct EffectsFile {
+  std::string source;
+  std::vector<std::string> sets;  // every library run: run length, output kept
+  std::string body;               // instrumented body measured ("" = the first)
+  int levels = 3;                 // strengths per effect across the prior
+  int seeds = 2;                  // seeds per strength
+  int base_seeds = 8;             // seeds of the base scene (the noise model's backbone)
+  std::vector<Effect> effects;
+};
+
+// Reads and checks the file; every problem is an InputError "FILE: key: what".
+EffectsFile load_effects(const std::string& path);
+
+// The strength as the text that replaces {s}: integers without a decimal point.
+std::string strength_text(const Effect& e, double s);
+std::vector<std::string> effect_overrides(const Effect& e, double s);
+
+// Where a strength lies on the effect's axis: 0 at the null, 1 at the prior's end
+// farther from it (on a log scale for log effects); strength_at inverts it.
+double axis(const Effect& e, double s);
+double strength_at(const Effect& e, double x);
+
+// The strengths the library runs: `levels` evenly spaced over the prior (on the axis).
+std::vector<double> library_strengths(const Effect& e, int levels);
+
+}  // namespace millsim::diagnose

@@ -1,0 +1,71 @@
+#include "diagnose/features.hpp"
+
+#include <cmath>
+
+namespace millsim::diagnose {
+
+namespace {
+
+bool number(const nlohmann::json& j, const char* key) { return j.contains(key) && j[key].is_number(); }
+
+}  // namespace
+
+std::vector<Feature> features(const nlohmann::json& m) {
+  std::vector<Feature> out;
+  auto add = [&](const std::string& name, const char* group, double v) {
+    if (std::isfinite(v)) out.push_back({name, group, v});
+  };
+  for (const char* e : {"E_p", "E_k", "E_r", "p_W_per_kg"}) {
+    if (!m.contains(e) || !m[e].is_object()) continue;
+    const auto& s = m[e];
+    const std::string b = e;
+    if (number(s, "mean")) add(b + ".mean", "energy", s["mean"].get<double>());
+    if (number(s, "sd")) add(b + ".sd", "energy", s["sd"].get<double>());
+    if (number(s, "skewness")) add(b + ".skewness", "energy", s["skewness"].get<double>());
+    if (number(s, "kurtosis") && s["kurtosis"].get<double>() > 0)
+      add(b + ".log_kurtosis", "energy", std::log(s["kurtosis"].get<double>()));
+    const char* qk = "quantiles_0_to_1_by_0.01";
+    if (s.contains(qk) && s[qk].is_array() && s[qk].size() == 101)
+      for (int q : {10, 50, 90}) add(b + ".q" + std::to_string(q), "energy", s[qk][q].get<double>());
+  }
+  if (m.contains("zones") && m["zones"].contains("fractions"))
+    for (const auto& [k, v] : m["zones"]["fractions"].items())
+      if (v.is_number()) add("zones." + k, "zones", v.get<double>());
+  if (m.contains("track_profile"))
+    for (const char* k : {"toe_deg", "shoulder_deg", "x_mean_m", "y_mean_m"})
+      if (number(m["track_profile"], k)) add(std::string("track.") + k, "track", m["track_profile"][k].get<double>());
+  if (m.contains("gyro_clip") && number(m["gyro_clip"], "fraction_any_axis"))
+    add("gyro.clip_fraction", "gyro", m["gyro_clip"]["fraction_any_axis"].get<double>());
+  if (m.contains("drive_torque") && number(m["drive_torque"], "mean_Nm")) {
+    add("torque.mean_Nm", "torque", m["drive_torque"]["mean_Nm"].get<double>());
+    if (m["drive_torque"].contains("shares"))
+      for (const auto& [k, v] : m["drive_torque"]["shares"].items())
+        if (v.is_number()) add("torque.share_" + k, "torque", v.get<double>());
+  }
+  if (m.contains("drive_torque_spectrum") && !m["drive_torque_spectrum"].contains("error"))
+    for (const char* k : {"amplitude_at_1_Nm", "amplitude_at_2_Nm", "amplitude_at_lifters_Nm"})
+      if (number(m["drive_torque_spectrum"], k))
+        add(std::string("torque.spectrum_") + k, "torque", m["drive_torque_spectrum"][k].get<double>());
+  return out;
+}
+
+std::map<std::string, double> feature_map(const nlohmann::json& m) {
+  std::map<std::string, double> f;
+  for (const auto& x : features(m)) f[x.name] = x.value;
+  return f;
+}
+
+bool is_thesis_moment(const std::string& n) {
+  for (const char* e : {"E_p.", "E_k.", "E_r.", "p_W_per_kg."})
+    for (const char* s : {"mean", "sd"})
+      if (n == std::string(e) + s) return true;
+  return false;
+}
+
+double window_length(const nlohmann::json& m) {
+  if (m.contains("window_s") && m["window_s"].is_array() && m["window_s"].size() == 2)
+    return m["window_s"][1].get<double>() - m["window_s"][0].get<double>();
+  return NAN;
+}
+
+}  // namespace millsim::diagnose

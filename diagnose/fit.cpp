@@ -1,0 +1,471 @@
+#include "diagnose/fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/normal.hpp>
+
+#include "core/error.hpp"
+#include "diagnose/features.hpp"
+
+namespace millsim::diagnose {
+
+namespace {
+
+Eigen::VectorXd phi(double x, int p) {
+  Eigen::VectorXd v(p);
+  for (int k = 0; k < p; ++k) v[k] = std::pow(x, k);
+  return v;
+}
+
+double chi2_sf(double x, int dof) {
+  if (dof < 1) return 1;
+  if (!(x > 0)) return 1;
+  return boost::math::cdf(boost::math::complement(boost::math::chi_squared(dof), x));
+}
+
+// -2 log N(d; 0, C) without the 2 pi constant; chi2 = d' C^-1 d.
+double m2ll(const Eigen::VectorXd& d, const Eigen::MatrixXd& c, double* chi2) {
+  const Eigen::LLT<Eigen::MatrixXd> llt(c);
+  const Eigen::VectorXd w = llt.matrixL().solve(d);
+  const double q = w.squaredNorm();
+  double logdet = 0;
+  for (int i = 0; i < c.rows(); ++i) logdet += 2 * std::log(llt.matrixL()(i, i));
+  if (chi2) *chi2 = q;
+  return q + logdet;
+}
+
+void holm(std::vector<Gap>& g, double alpha) {
+  std::vector<std::size_t> idx(g.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  std::sort(idx.begin(), idx.end(), [&](auto a, auto b) { return g[a].p < g[b].p; });
+  for (std::size_t r = 0; r < idx.size(); ++r) {
+    if (g[idx[r]].p > alpha / static_cast<double>(idx.size() - r)) break;
+    g[idx[r]].significant = true;
+  }
+}
+
+std::string key_of(const std::string& label, const std::vector<double>& s) {
+  return label + nlohmann::json(s).dump();
+}
+
+}  // namespace
+
+std::string ModelFit::label() const {
+  if (effects.empty()) return "none";
+  std::string l;
+  for (const Effect* e : effects) l += (l.empty() ? "" : "+") + e->name;
+  return l;
+}
+
+Eigen::VectorXd Response::at(double x) const { return coef.transpose() * phi(x, static_cast<int>(coef.rows())); }
+double Response::h(double x) const {
+  const Eigen::VectorXd p = phi(x, static_cast<int>(coef.rows()));
+  return p.dot(a_inv * p);
+}
+
+Groups library_groups(const std::vector<LibraryRun>& runs, const EffectsFile& fx) {
+  Groups g;
+  std::map<std::string, int> at;
+  const int max_seed = std::max(fx.seeds, fx.base_seeds);
+  for (const auto& r : runs) {
+    // Only the library's own seeds: a confirmation or a blind lab at a library
+    // strength must not become part of the model it is judged against.
+    if (r.origin != "library" || r.seed < 1 || r.seed > max_seed) continue;
+    std::string label;
+    for (const auto& e : r.effects) label += (label.empty() ? "" : "+") + e;
+    if (label.empty()) label = "base";
+    const std::string k = key_of(label, r.strengths);
+    if (!at.count(k)) {
+      at[k] = static_cast<int>(g.label.size());
+      g.label.push_back(label);
+      g.strengths.push_back(r.strengths);
+      g.runs.emplace_back();
+      if (label == "base") g.base = at[k];
+    }
+    g.runs[at[k]].push_back(feature_map(r.measure));
+    const double w = window_length(r.measure);
+    if (std::isfinite(w)) g.windows.push_back(w);
+  }
+  if (g.base < 0) throw InputError("the library holds no finished base-scene run");
+  return g;
+}
+
+Eigen::VectorXd group_mean(const Groups& g, int k, const std::vector<std::string>& names) {
+  Eigen::VectorXd m = Eigen::VectorXd::Zero(static_cast<int>(names.size()));
+  for (const auto& r : g.runs[k])
+    for (std::size_t j = 0; j < names.size(); ++j) m[j] += r.at(names[j]);
+  return m / static_cast<double>(g.runs[k].size());
+}
+
+NoiseModel noise_model(const Groups& g, const std::vector<std::string>& names_in) {
+  NoiseModel nm;
+  const int F0 = static_cast<int>(names_in.size());
+  Eigen::MatrixXd s = Eigen::MatrixXd::Zero(F0, F0);
+  int dof = 0;
+  for (std::size_t k = 0; k < g.runs.size(); ++k) {
+    if (g.runs[k].size() < 2) continue;
+    const Eigen::VectorXd m = group_mean(g, static_cast<int>(k), names_in);
+    for (const auto& r : g.runs[k]) {
+      Eigen::VectorXd d(F0);
+      for (int j = 0; j < F0; ++j) d[j] = r.at(names_in[j]) - m[j];
+      s += d * d.transpose();
+    }
+    dof += static_cast<int>(g.runs[k].size()) - 1;
+  }
+  if (dof < 2) throw InputError("the library has fewer than 3 seed-to-seed degrees of freedom: too few seeds to diagnose");
+  s /= dof;
+  std::vector<int> keep;
+  for (int j = 0; j < F0; ++j) {
+    // A measurand that no seed moves (a gyro that never clips) carries no information about noise.
+    if (s(j, j) > 1e-30) keep.push_back(j);
+    else nm.dropped.push_back(names_in[j]);
+  }
+  const int F = static_cast<int>(keep.size());
+  if (F == 0) throw InputError("no measurand varies between seeds in the library");
+  Eigen::MatrixXd c(F, F);
+  for (int a = 0; a < F; ++a)
+    for (int b = 0; b < F; ++b) c(a, b) = s(keep[a], keep[b]);
+  nm.sd = c.diagonal().cwiseSqrt();
+  Eigen::MatrixXd r = nm.sd.asDiagonal().inverse() * c * nm.sd.asDiagonal().inverse();
+  // Schaefer-Strimmer: lambda = sum var(r_ij) / sum r_ij^2 over i != j, var(r) ~ (1 - r^2)^2 / dof.
+  double num = 0, den = 0;
+  for (int a = 0; a < F; ++a)
+    for (int b = 0; b < F; ++b)
+      if (a != b) {
+        num += std::pow(1 - r(a, b) * r(a, b), 2) / dof;
+        den += r(a, b) * r(a, b);
+      }
+  nm.shrinkage = den > 0 ? std::clamp(num / den, 0.0, 1.0) : 1.0;
+  Eigen::MatrixXd rs = (1 - nm.shrinkage) * r;
+  rs.diagonal().setOnes();
+  nm.cov = nm.sd.asDiagonal() * rs * nm.sd.asDiagonal();
+  for (int j : keep) nm.names.push_back(names_in[j]);
+  nm.dof = dof;
+  return nm;
+}
+
+Response response(const Groups& g, const Effect& e, const NoiseModel& nm) {
+  Response r;
+  r.effect = &e;
+  std::vector<Eigen::VectorXd> means;
+  for (std::size_t k = 0; k < g.label.size(); ++k) {
+    const bool base = static_cast<int>(k) == g.base;
+    if (!base && g.label[k] != e.name) continue;
+    r.x.push_back(base ? 0.0 : axis(e, g.strengths[k].at(0)));
+    r.n.push_back(static_cast<int>(g.runs[k].size()));
+    means.push_back(group_mean(g, static_cast<int>(k), nm.names));
+  }
+  if (r.x.size() < 2) throw InputError("effect " + e.name + ": the library holds no finished run of it");
+  const int P = r.x.size() >= 3 ? 3 : 2;
+  const int G = static_cast<int>(r.x.size()), F = static_cast<int>(nm.names.size());
+  Eigen::MatrixXd X(G, P), Y(G, F);
+  Eigen::VectorXd w(G);
+  for (int k = 0; k < G; ++k) {
+    X.row(k) = phi(r.x[k], P).transpose();
+    Y.row(k) = means[k].transpose();
+    w[k] = r.n[k];
+  }
+  const Eigen::MatrixXd xtw = X.transpose() * w.asDiagonal();
+  r.a_inv = (xtw * X).inverse();
+  r.coef = r.a_inv * xtw * Y;
+  r.x_min = std::min({0.0, axis(e, e.lo), axis(e, e.hi)});
+  r.x_max = std::max({0.0, axis(e, e.lo), axis(e, e.hi)});
+  return r;
+}
+
+LabData lab_data(const nlohmann::json& m, const std::string& source, const NoiseModel& nm, double library_window) {
+  LabData L;
+  L.source = source;
+  const auto f = feature_map(m);
+  std::vector<int> idx;
+  for (std::size_t j = 0; j < nm.names.size(); ++j)
+    if (f.count(nm.names[j])) {
+      L.names.push_back(nm.names[j]);
+      idx.push_back(static_cast<int>(j));
+    }
+  const int F = static_cast<int>(idx.size());
+  if (F == 0) throw InputError(source + ": has none of the measurands the library holds");
+  L.y.resize(F);
+  for (int a = 0; a < F; ++a) L.y[a] = f.at(L.names[a]);
+  const double w = window_length(m);
+  L.cov = Eigen::MatrixXd::Zero(F, F);
+  if (std::isfinite(w) && w > 0 && std::isfinite(library_window)) {
+    // A record is one realisation of the process: its scatter is the seeds' scatter,
+    // smaller in proportion to a longer window (means of correlated series).
+    const double ratio = library_window / w;
+    for (int a = 0; a < F; ++a)
+      for (int b = 0; b < F; ++b) L.cov(a, b) = ratio * nm.cov(idx[a], idx[b]);
+    L.noise_from = "the library's seed-to-seed covariance, scaled by the window lengths";
+  } else {
+    for (int a = 0; a < F; ++a) {
+      const std::string& n = L.names[a];
+      const auto dot = n.rfind('.');
+      const std::string e = n.substr(0, dot), what = n.substr(dot + 1);
+      const char* key = what == "mean" ? "mean_ci95" : what == "sd" ? "sd_ci95" : nullptr;
+      double sd = nm.sd[idx[a]];
+      if (key && m.contains(e) && m[e].contains(key))
+        sd = (m[e][key][1].get<double>() - m[e][key][0].get<double>()) / (2 * 1.959964);
+      L.cov(a, a) = sd * sd;
+    }
+    L.noise_from = "its own 95 % intervals (no window: a published table)";
+  }
+  return L;
+}
+
+namespace {
+
+struct Context {
+  const LabData& lab;
+  const NoiseModel& nm;
+  std::vector<int> idx;  // lab measurand -> noise model index
+  Eigen::MatrixXd s;     // the noise model on the lab's measurands
+  Eigen::VectorXd base;
+  double h_base;
+};
+
+Eigen::VectorXd restrict(const Eigen::VectorXd& v, const std::vector<int>& idx) {
+  Eigen::VectorXd r(static_cast<int>(idx.size()));
+  for (std::size_t a = 0; a < idx.size(); ++a) r[a] = v[idx[a]];
+  return r;
+}
+
+double eval(const Context& c, const Eigen::VectorXd& pred, double h, double* chi2) {
+  return m2ll(c.lab.y - pred, c.lab.cov + h * c.s, chi2);
+}
+
+ModelFit fit_single(const Context& c, const Response& r) {
+  ModelFit f;
+  f.effects = {r.effect};
+  const int n = 241;
+  std::vector<double> xs(n), ll(n);
+  int best = 0;
+  for (int i = 0; i < n; ++i) {
+    xs[i] = r.x_min + (r.x_max - r.x_min) * i / (n - 1);
+    ll[i] = eval(c, restrict(r.at(xs[i]), c.idx), r.h(xs[i]), nullptr);
+    if (ll[i] < ll[best]) best = i;
+  }
+  // 95 % profile interval: where -2 log L is within chi2_1(0.95) = 3.84 of its minimum.
+  double lo = xs[best], hi = xs[best];
+  for (int i = best; i >= 0 && ll[i] <= ll[best] + 3.841; --i) lo = xs[i];
+  for (int i = best; i < n && ll[i] <= ll[best] + 3.841; ++i) hi = xs[i];
+  f.axis = {xs[best]};
+  f.strength = {strength_at(*r.effect, xs[best])};
+  f.lo = {strength_at(*r.effect, lo)};
+  f.hi = {strength_at(*r.effect, hi)};
+  if (f.lo[0] > f.hi[0]) std::swap(f.lo[0], f.hi[0]);
+  f.prediction = restrict(r.at(xs[best]), c.idx);
+  f.m2ll = eval(c, f.prediction, r.h(xs[best]), &f.chi2);
+  return f;
+}
+
+ModelFit fit_pair(const Context& c, const Response& a, const Response& b) {
+  ModelFit f;
+  f.effects = {a.effect, b.effect};
+  const int n = 41;
+  const Eigen::VectorXd a0 = restrict(a.at(0), c.idx), b0 = restrict(b.at(0), c.idx);
+  double best = INFINITY;
+  double bx = 0, by = 0;
+  std::vector<std::vector<double>> ll(n, std::vector<double>(n));
+  auto x_of = [&](const Response& r, int i) { return r.x_min + (r.x_max - r.x_min) * i / (n - 1); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double xa = x_of(a, i), xb = x_of(b, j);
+      // Additive: each effect's change from its own null, on the shared base.
+      const Eigen::VectorXd pred = c.base + restrict(a.at(xa), c.idx) - a0 + restrict(b.at(xb), c.idx) - b0;
+      ll[i][j] = eval(c, pred, a.h(xa) + b.h(xb), nullptr);
+      if (ll[i][j] < best) {
+        best = ll[i][j];
+        bx = xa;
+        by = xb;
+      }
+    }
+  double alo = INFINITY, ahi = -INFINITY, blo = INFINITY, bhi = -INFINITY;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (ll[i][j] <= best + 3.841) {
+        alo = std::min(alo, x_of(a, i));
+        ahi = std::max(ahi, x_of(a, i));
+        blo = std::min(blo, x_of(b, j));
+        bhi = std::max(bhi, x_of(b, j));
+      }
+  f.axis = {bx, by};
+  f.strength = {strength_at(*a.effect, bx), strength_at(*b.effect, by)};
+  f.lo = {strength_at(*a.effect, alo), strength_at(*b.effect, blo)};
+  f.hi = {strength_at(*a.effect, ahi), strength_at(*b.effect, bhi)};
+  for (int k = 0; k < 2; ++k)
+    if (f.lo[k] > f.hi[k]) std::swap(f.lo[k], f.hi[k]);
+  f.prediction = c.base + restrict(a.at(bx), c.idx) - a0 + restrict(b.at(by), c.idx) - b0;
+  f.m2ll = eval(c, f.prediction, a.h(bx) + b.h(by), &f.chi2);
+  return f;
+}
+
+}  // namespace
+
+Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json& lab_measure, const std::string& source,
+                   const DiagnoseOptions& o) {
+  Diagnosis d;
+  // The measurands every library run has.
+  std::vector<std::string> names;
+  for (const auto& [k, v] : g.runs[g.base].front()) {
+    bool all = true;
+    for (const auto& grp : g.runs)
+      for (const auto& r : grp) all = all && r.count(k);
+    if (all) names.push_back(k);
+  }
+  std::vector<std::string> ordered;  // the features' own order, not the map's
+  for (const auto& f : features(lab_measure))
+    if (std::find(names.begin(), names.end(), f.name) != names.end()) ordered.push_back(f.name);
+  d.noise = noise_model(g, ordered);
+  std::vector<double> w = g.windows;
+  std::sort(w.begin(), w.end());
+  const double lib_window = w.empty() ? NAN : w[w.size() / 2];
+  const LabData lab = lab_data(lab_measure, source, d.noise, lib_window);
+  d.window_ratio = std::isfinite(window_length(lab_measure)) ? lib_window / window_length(lab_measure) : NAN;
+  d.names = lab.names;
+  Context c{lab, d.noise, {}, {}, {}, 0};
+  for (const auto& n : lab.names)
+    c.idx.push_back(static_cast<int>(std::find(d.noise.names.begin(), d.noise.names.end(), n) - d.noise.names.begin()));
+  const int F = static_cast<int>(c.idx.size());
+  c.s.resize(F, F);
+  for (int a = 0; a < F; ++a)
+    for (int b = 0; b < F; ++b) c.s(a, b) = d.noise.cov(c.idx[a], c.idx[b]);
+  const int n_base = static_cast<int>(g.runs[g.base].size());
+  c.base = restrict(group_mean(g, g.base, d.noise.names), c.idx);
+  c.h_base = 1.0 / n_base;
+
+  for (int a = 0; a < F; ++a) {
+    Gap x;
+    x.name = lab.names[a];
+    x.lab = lab.y[a];
+    x.model = c.base[a];
+    x.gap = x.lab - x.model;
+    x.sd = std::sqrt(lab.cov(a, a) + c.s(a, a) * c.h_base);
+    x.z = x.gap / x.sd;
+    x.p = 2 * boost::math::cdf(boost::math::complement(boost::math::normal(), std::abs(x.z)));
+    d.gaps.push_back(x);
+  }
+  holm(d.gaps, o.alpha);
+
+  const int E = static_cast<int>(fx.effects.size());
+  // Per fitted strength, the no-gap test's threshold: the best of E effects must beat
+  // the base by chi2_1 at alpha / E (Bonferroni), or the base stands.
+  d.penalty = boost::math::quantile(boost::math::complement(boost::math::chi_squared(1), o.alpha / E));
+  ModelFit none;
+  none.prediction = c.base;
+  none.m2ll = eval(c, c.base, c.h_base, &none.chi2);
+  std::vector<ModelFit> fits = {none};
+  std::vector<Response> resp;
+  for (const Effect& e : fx.effects) resp.push_back(response(g, e, d.noise));
+  for (const Response& r : resp) {
+    fits.push_back(fit_single(c, r));
+    const Eigen::VectorXd far = restrict(r.at(1.0) - r.at(0.0), c.idx);
+    const Eigen::VectorXd at = fits.back().prediction - restrict(r.at(0.0), c.idx);
+    for (int a = 0; a < F; ++a) {
+      d.signatures[r.effect->name][lab.names[a]] = far[a] / std::sqrt(c.s(a, a));
+      const double gap = d.gaps[a].gap;
+      d.explained[r.effect->name][lab.names[a]] = gap != 0 ? at[a] / gap : 0.0;
+    }
+  }
+  auto finish = [&](std::vector<ModelFit>& v) {
+    for (auto& f : v) {
+      const int k = static_cast<int>(f.effects.size());
+      f.score = f.m2ll + k * d.penalty;
+      f.p_residual = chi2_sf(f.chi2, F - k);
+    }
+    std::sort(v.begin(), v.end(), [](const ModelFit& a, const ModelFit& b) { return a.score < b.score; });
+    double z = 0;
+    for (auto& f : v) z += (f.weight = std::exp(-(f.score - v.front().score) / 2));
+    for (auto& f : v) f.weight /= z;
+  };
+  finish(fits);
+  if (fits.front().p_residual < o.p_unexplained && o.allow_pairs) {
+    // No single effect (nor the base) explains the gap: pairs of the best few singles.
+    std::vector<const Response*> top;
+    for (const auto& f : fits)
+      if (f.effects.size() == 1 && static_cast<int>(top.size()) < o.pair_candidates)
+        for (const auto& r : resp)
+          if (r.effect == f.effects[0]) top.push_back(&r);
+    for (std::size_t i = 0; i < top.size(); ++i)
+      for (std::size_t j = i + 1; j < top.size(); ++j) fits.push_back(fit_pair(c, *top[i], *top[j]));
+    d.pairs_tried = true;
+    finish(fits);
+  }
+  d.ranking = fits;
+  const ModelFit& best = d.ranking.front();
+  d.best = best.label();
+  if (best.p_residual < o.p_unexplained) d.verdict = "none of these";
+  else if (best.effects.empty()) d.verdict = "no gap";
+  else d.verdict = "effect";
+  return d;
+}
+
+std::vector<Gap> gaps_against(const LabData& lab, const NoiseModel& nm, const std::vector<nlohmann::json>& runs,
+                              double alpha) {
+  std::vector<Gap> out;
+  if (runs.empty()) return out;
+  std::vector<std::map<std::string, double>> f;
+  for (const auto& r : runs) f.push_back(feature_map(r));
+  for (std::size_t a = 0; a < lab.names.size(); ++a) {
+    const std::string& n = lab.names[a];
+    const int j = static_cast<int>(std::find(nm.names.begin(), nm.names.end(), n) - nm.names.begin());
+    double m = 0;
+    for (const auto& x : f) m += x.at(n);
+    m /= static_cast<double>(f.size());
+    Gap x;
+    x.name = n;
+    x.lab = lab.y[a];
+    x.model = m;
+    x.gap = x.lab - m;
+    x.sd = std::sqrt(lab.cov(a, a) + nm.cov(j, j) / static_cast<double>(f.size()));
+    x.z = x.gap / x.sd;
+    x.p = 2 * boost::math::cdf(boost::math::complement(boost::math::normal(), std::abs(x.z)));
+    out.push_back(x);
+  }
+  holm(out, alpha);
+  return out;
+}
+
+int failing(const std::vector<Gap>& g) {
+  int n = 0;
+  for (const auto& x : g) n += x.significant;
+  return n;
+}
+
+nlohmann::json to_json(const Diagnosis& d) {
+  nlohmann::json j;
+  j["verdict"] = d.verdict;
+  j["best"] = d.best;
+  j["measurands"] = d.names;
+  j["penalty_per_strength"] = d.penalty;
+  j["pairs_tried"] = d.pairs_tried;
+  j["window_ratio_library_to_lab"] = std::isfinite(d.window_ratio) ? nlohmann::json(d.window_ratio) : nlohmann::json();
+  j["noise"] = {{"dof", d.noise.dof},
+                {"shrinkage", d.noise.shrinkage},
+                {"dropped_constant", d.noise.dropped}};
+  for (const auto& g : d.gaps)
+    j["gaps"].push_back({{"measurand", g.name}, {"lab", g.lab}, {"base", g.model}, {"gap", g.gap}, {"sd", g.sd},
+                         {"ci95", {g.gap - 1.959964 * g.sd, g.gap + 1.959964 * g.sd}}, {"z", g.z}, {"p", g.p},
+                         {"significant", g.significant}});
+  j["failing_base"] = failing(d.gaps);
+  for (const auto& f : d.ranking) {
+    nlohmann::json e{{"model", f.label()}, {"score", f.score}, {"m2ll", f.m2ll}, {"chi2", f.chi2},
+                     {"p_residual", f.p_residual}, {"weight", f.weight}};
+    for (std::size_t k = 0; k < f.effects.size(); ++k)
+      e["strengths"].push_back({{"effect", f.effects[k]->name},
+                                {"value", f.strength[k]},
+                                {"ci95", {f.lo[k], f.hi[k]}},
+                                {"null", f.effects[k]->null_value},
+                                {"prior", {f.effects[k]->lo, f.effects[k]->hi}},
+                                {"unit", f.effects[k]->unit}});
+    j["ranking"].push_back(e);
+  }
+  j["signatures_sd_per_prior_span"] = d.signatures;
+  j["gap_fraction_explained"] = d.explained;
+  return j;
+}
+
+}  // namespace millsim::diagnose

@@ -1,0 +1,123 @@
+#pragma once
+// The diagnosis's statistics (docs/diagnosis.md, The method): a noise model from
+// the library's seed-to-seed scatter, a response model per effect and measurand,
+// each effect's strength fitted to the lab's measurands by maximum likelihood, the
+// effects ranked with a penalty per fitted parameter, and the verdict.
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "diagnose/effects.hpp"
+#include "diagnose/library.hpp"
+
+namespace millsim::diagnose {
+
+// Seed-to-seed covariance of the measurands, pooled over every library setting
+// with two or more seeds, its correlations shrunk towards zero (Schaefer and
+// Strimmer 2005) so that it stays invertible with fewer seeds than measurands.
+struct NoiseModel {
+  std::vector<std::string> names;
+  Eigen::VectorXd sd;
+  Eigen::MatrixXd cov;  // shrunk
+  double shrinkage = 0;
+  int dof = 0;
+  std::vector<std::string> dropped;  // constant in every run: carry no information
+};
+
+// An effect's measurands as a quadratic in its axis x (0 = the null, 1 = the
+// prior's far end), least squares over the settings' seed means weighted by their
+// seed counts; h(x) is the prediction's variance in units of the seed variance.
+struct Response {
+  const Effect* effect = nullptr;
+  std::vector<double> x;      // the settings' axes (0 = the base)
+  std::vector<int> n;         // seeds per setting
+  Eigen::MatrixXd coef;       // P x F
+  Eigen::MatrixXd a_inv;      // P x P
+  double x_min = 0, x_max = 1;
+  Eigen::VectorXd at(double x) const;
+  double h(double x) const;
+};
+
+
+struct LabData {
+  std::string source;
+  std::vector<std::string> names;  // the measurands it has
+  Eigen::VectorXd y;
+  Eigen::MatrixXd cov;             // its own sampling noise
+  std::string noise_from;          // "library, scaled by window length" | "its own intervals"
+};
+
+struct ModelFit {
+  std::vector<const Effect*> effects;  // empty: the base scene, no effect
+  std::vector<double> strength, lo, hi;  // fitted strength and its 95 % profile interval
+  std::vector<double> axis;
+  double m2ll = 0;         // -2 log likelihood at the fit (constants dropped)
+  double score = 0;        // m2ll + a penalty per fitted strength
+  double chi2 = 0;         // the residual's squared Mahalanobis length
+  double p_residual = 1;   // P(chi2 this large | the model), chi-square with F - k dof
+  double weight = 0;       // exp(-score / 2), normalised over the ranking
+  Eigen::VectorXd prediction;
+  std::string label() const;
+};
+
+struct Gap {
+  std::string name;
+  double lab = 0, model = 0, gap = 0, sd = 0, z = 0, p = 1;
+  bool significant = false;  // Holm-Bonferroni over the measurands, 5 % family-wise
+};
+
+struct Diagnosis {
+  std::vector<std::string> names;
+  std::vector<Gap> gaps;                 // the lab against the base scene
+  std::vector<ModelFit> ranking;         // best first, the base ("none") among them
+  std::string verdict;                   // "no gap" | "effect" | "none of these"
+  std::string best;                      // the best model's label
+  double penalty = 0;                    // per fitted strength
+  bool pairs_tried = false;
+  nlohmann::json signatures;             // effect -> measurand -> change over the prior, in seed sd
+  nlohmann::json explained;              // effect -> measurand -> fraction of the gap
+  NoiseModel noise;
+  double window_ratio = 1;
+};
+
+// Runs with origin "library" and seeds up to the library's counts, by setting.
+struct Groups {
+  std::vector<std::string> label;
+  std::vector<std::vector<double>> strengths;
+  std::vector<std::vector<std::map<std::string, double>>> runs;
+  std::vector<double> windows;
+  int base = -1;
+};
+Groups library_groups(const std::vector<LibraryRun>& runs, const EffectsFile& fx);
+
+NoiseModel noise_model(const Groups& g, const std::vector<std::string>& names);
+Response response(const Groups& g, const Effect& e, const NoiseModel& nm);
+
+// The lab's measurands on the names both sides have; the noise from the library's
+// covariance scaled by the window lengths when the lab is a record (a lab folder or
+// a run), else from the lab's own intervals (a published table).
+LabData lab_data(const nlohmann::json& lab_measure, const std::string& source, const NoiseModel& nm,
+                 double library_window);
+
+Eigen::VectorXd group_mean(const Groups& g, int k, const std::vector<std::string>& names);
+
+struct DiagnoseOptions {
+  double alpha = 0.05;          // family-wise: gaps (Holm) and the no-gap test (Bonferroni over effects)
+  double p_unexplained = 1e-3;  // residual p below this: the model does not explain the gap
+  int pair_candidates = 4;      // best single effects paired when none suffices
+  bool allow_pairs = true;
+};
+
+Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json& lab_measure, const std::string& source,
+                   const DiagnoseOptions& o = {});
+
+nlohmann::json to_json(const Diagnosis& d);
+
+// Gaps of the lab against a set of runs (confirmation): the same noise model.
+std::vector<Gap> gaps_against(const LabData& lab, const NoiseModel& nm, const std::vector<nlohmann::json>& runs,
+                              double alpha);
+int failing(const std::vector<Gap>& g);
+
+}  // namespace millsim::diagnose

@@ -1,0 +1,232 @@
+// The diagnosis's statistics on a synthetic library whose truth is known: six
+// measurands with correlated seed noise, three effects with different signatures.
+// An effect added to a lab record is found with its strength inside the interval;
+// a record of the base scene says "no gap"; a gap no effect can make says "none of
+// these"; the noise model recovers the seed covariance (docs/diagnosis.md).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "diagnose/blind.hpp"
+#include "diagnose/effects.hpp"
+#include "diagnose/fit.hpp"
+#include "diagnose/report.hpp"
+
+namespace millsim::test {
+namespace {
+
+using diagnose::Effect;
+using diagnose::EffectsFile;
+using diagnose::LibraryRun;
+
+constexpr int F = 6;
+const double kBase[F] = {3.0, 0.4, 0.2, 0.1, 0.08, 1.5};
+const double kSd[F] = {0.05, 0.02, 0.1, 0.004, 0.004, 0.15};
+
+// Each effect moves the measurands by its signature (in seed sd) times its axis x;
+// "curved" bends (x^2). Measurand 5 (E_k.skewness) is moved by none of them.
+const double kSig[3][F] = {{4, -3, 0, 1, 0, 0}, {0, 0, 3, 3, 2, 0}, {-2, 0, 0, 0, 4, 0}};
+
+nlohmann::json as_measure(const std::vector<double>& v, double window = 50) {
+  return {{"E_p", {{"mean", v[0]}, {"sd", v[1]}, {"skewness", v[2]}}},
+          {"E_k", {{"mean", v[3]}, {"sd", v[4]}, {"skewness", v[5]}}},
+          {"window_s", {0.0, window}}};
+}
+
+struct Synthetic {
+  EffectsFile fx;
+  std::mt19937_64 rng{7};
+  std::normal_distribution<double> n01{0, 1};
+
+  Synthetic() {
+    fx.seeds = 2;
+    fx.base_seeds = 8;
+    fx.levels = 3;
+    for (const char* name : {"linear_a", "linear_b", "curved"}) {
+      Effect e;
+      e.name = name;
+      e.null_value = 0;
+      e.lo = 0.2;
+      e.hi = 1.0;
+      e.sets = {"x={s}"};
+      fx.effects.push_back(e);
+    }
+  }
+  // One record: the base, the effects at their axes, correlated noise (measurands
+  // 0 and 1 share half their noise) scaled by 1/sqrt(window ratio).
+  std::vector<double> record(const std::vector<double>& x, double noise_scale = 1) {
+    std::vector<double> v(F);
+    const double shared = n01(rng);
+    for (int j = 0; j < F; ++j) {
+      double m = kBase[j];
+      for (int e = 0; e < 3; ++e) m += kSig[e][j] * kSd[j] * (e == 2 ? x[e] * x[e] : x[e]);
+      const double z = j < 2 ? std::sqrt(0.5) * shared + std::sqrt(0.5) * n01(rng) : n01(rng);
+      v[j] = m + noise_scale * kSd[j] * z;
+    }
+    return v;
+  }
+  std::vector<LibraryRun> library() {
+    std::vector<LibraryRun> runs;
+    for (int s = 1; s <= fx.base_seeds; ++s) runs.push_back({{}, {}, s, "library", as_measure(record({0, 0, 0}))});
+    for (int e = 0; e < 3; ++e)
+      for (double st : diagnose::library_strengths(fx.effects[e], fx.levels))
+        for (int s = 1; s <= fx.seeds; ++s) {
+          std::vector<double> x(3, 0.0);
+          x[e] = st;
+          runs.push_back({{fx.effects[e].name}, {st}, s, "library", as_measure(record(x))});
+        }
+    // A confirmation run and a lab at a library strength must not enter the model.
+    runs.push_back({{"linear_a"}, {1.0}, 100001, "confirm", as_measure(record({50, 0, 0}))});
+    runs.push_back({{}, {}, 1000000, "lab", as_measure(record({50, 0, 0}))});
+    return runs;
+  }
+};
+
+TEST(DiagnoseFit, NoiseModelRecoversTheSeedSpreadAndIgnoresForeignRuns) {
+  Synthetic s;
+  std::vector<LibraryRun> lib;
+  // A bigger library than usual: the estimate's own scatter is then small.
+  s.fx.base_seeds = 200;
+  lib = s.library();
+  const diagnose::Groups g = diagnose::library_groups(lib, s.fx);
+  EXPECT_EQ(g.runs.size(), 10u);  // base + 3 effects x 3 strengths; the confirmation and the lab left out
+  EXPECT_EQ(g.runs[g.base].size(), 200u);
+  const auto nm = diagnose::noise_model(g, {"E_p.mean", "E_p.sd", "E_p.skewness", "E_k.mean", "E_k.sd", "E_k.skewness"});
+  EXPECT_EQ(nm.dof, 199 + 9);
+  for (int j = 0; j < F; ++j) EXPECT_NEAR(nm.sd[j] / kSd[j], 1.0, 0.12) << j;
+  // The shared half of measurands 0 and 1: correlation 0.5, shrunk towards 0 by
+  // lambda; with 14 of 15 pairs truly uncorrelated, lambda = sum (1-r^2)^2/dof / sum r^2
+  // is about 2 x 15 / 208 / (2 x (0.25 + 14 / 208)) = 0.23.
+  const double r01 = nm.cov(0, 1) / (nm.sd[0] * nm.sd[1]);
+  EXPECT_NEAR(r01 / (1 - nm.shrinkage), 0.5, 0.12);
+  EXPECT_GT(nm.shrinkage, 0.1);
+  EXPECT_LT(nm.shrinkage, 0.4);
+}
+
+TEST(DiagnoseFit, AnAddedEffectIsFoundWithItsStrength) {
+  int right = 0, held = 0;
+  const int trials = 40;
+  for (int t = 0; t < trials; ++t) {
+    Synthetic s;
+    s.rng.seed(100 + t);
+    const auto lib = s.library();
+    const diagnose::Groups g = diagnose::library_groups(lib, s.fx);
+    const int e = t % 3;
+    const double x = 0.7 + 0.3 * (t % 4) / 3.0;  // 0.7 .. 1.0 of the prior's span
+    std::vector<double> xs(3, 0.0);
+    xs[e] = x;
+    const auto d = diagnose::diagnose(g, s.fx, as_measure(s.record(xs)), "synthetic");
+    if (d.verdict == "effect" && d.best == s.fx.effects[e].name) {
+      ++right;
+      const auto& f = d.ranking.front();
+      held += f.lo[0] <= x && x <= f.hi[0];
+    }
+  }
+  // Shifts of 3.5 to 5 seed sd (Mahalanobis) at full strength, 1.5 (curved) to 3.5 at
+  // the weakest, against a no-gap threshold of chi2_1 at 5 % / 3 = 5.7: most are found.
+  EXPECT_GE(right, 32) << right << " of " << trials;
+  EXPECT_GE(held, right * 85 / 100) << held << " of " << right;
+}
+
+TEST(DiagnoseFit, TheBaseSceneSaysNoGap) {
+  int none = 0;
+  const int trials = 40;
+  for (int t = 0; t < trials; ++t) {
+    Synthetic s;
+    s.rng.seed(500 + t);
+    const auto lib = s.library();
+    const auto d = diagnose::diagnose(diagnose::library_groups(lib, s.fx), s.fx, as_measure(s.record({0, 0, 0})), "synthetic");
+    none += d.verdict == "no gap";
+    EXPECT_EQ(d.ranking.size(), 4u);  // none and the three effects; no pairs without a need
+  }
+  EXPECT_GE(none, 36) << none << " of " << trials;
+}
+
+TEST(DiagnoseFit, AGapNoEffectCanMakeIsNoneOfThese) {
+  Synthetic s;
+  const auto lib = s.library();
+  std::vector<double> v = s.record({0, 0, 0});
+  v[5] += 8 * kSd[5];  // E_k.skewness: no effect moves it
+  const auto d = diagnose::diagnose(diagnose::library_groups(lib, s.fx), s.fx, as_measure(v), "synthetic");
+  EXPECT_EQ(d.verdict, "none of these");
+  EXPECT_TRUE(d.pairs_tried);
+  EXPECT_GT(d.ranking.size(), 4u);
+  ASSERT_EQ(d.gaps.size(), 6u);
+  EXPECT_TRUE(d.gaps[5].significant);
+  // 8 sd over sqrt(1 + 1/8) for the base's own mean, give or take the draw and the
+  // noise model's estimate (17 degrees of freedom).
+  EXPECT_GT(d.gaps[5].z, 5);
+  EXPECT_LT(d.gaps[5].z, 15);
+}
+
+TEST(DiagnoseFit, ALongerLabRecordIsLessNoisy) {
+  Synthetic s;
+  const auto lib = s.library();
+  const diagnose::Groups g = diagnose::library_groups(lib, s.fx);
+  const auto nm = diagnose::noise_model(g, {"E_p.mean", "E_p.sd", "E_p.skewness", "E_k.mean", "E_k.sd", "E_k.skewness"});
+  const auto lab = diagnose::lab_data(as_measure(s.record({0, 0, 0}), 200), "lab", nm, 50);
+  for (int j = 0; j < F; ++j) EXPECT_NEAR(lab.cov(j, j), nm.cov(j, j) / 4, 1e-15);
+  // A published table has no window: its own intervals stand.
+  nlohmann::json table = {{"E_p", {{"mean", 3.0}, {"mean_ci95", {2.9, 3.1}}}}};
+  const auto t = diagnose::lab_data(table, "table", nm, 50);
+  ASSERT_EQ(t.names.size(), 1u);
+  EXPECT_NEAR(std::sqrt(t.cov(0, 0)), 0.1 / 1.959964, 1e-9);
+}
+
+TEST(DiagnoseEffects, AxisAndStrengthsFollowTheScale) {
+  Effect e;
+  e.null_value = 1e4;
+  e.lo = 2e4;
+  e.hi = 5e4;
+  e.log = true;
+  EXPECT_NEAR(diagnose::axis(e, 1e4), 0, 1e-12);
+  EXPECT_NEAR(diagnose::axis(e, 5e4), 1, 1e-12);
+  EXPECT_NEAR(diagnose::axis(e, std::sqrt(5e8)), 0.5, 1e-12);
+  EXPECT_NEAR(diagnose::strength_at(e, diagnose::axis(e, 3.3e4)), 3.3e4, 1e-6);
+  const auto s = diagnose::library_strengths(e, 3);
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_NEAR(s[1], std::sqrt(1e9), 1e-6);
+  Effect i;
+  i.null_value = 37;
+  i.lo = 40;
+  i.hi = 45;
+  i.integer = true;
+  i.sets = {"charge.count={s}", "a.b=[0.0, {s}]"};
+  EXPECT_EQ(diagnose::effect_overrides(i, 41.6), (std::vector<std::string>{"charge.count=42", "a.b=[0.0, 42]"}));
+  Effect f;
+  f.sets = {"contact.alpha={s}"};
+  EXPECT_EQ(diagnose::effect_overrides(f, 1.0).front(), "contact.alpha=1.0");
+}
+
+TEST(DiagnoseEffects, BlindDrawsAreFixedBySeedAndInsideThePriors) {
+  Synthetic s;
+  diagnose::BlindOptions o;
+  o.cases = 200;
+  o.seed = 3;
+  const auto a = diagnose::draw_cases(s.fx, o), b = diagnose::draw_cases(s.fx, o);
+  int none = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].truth, b[i].truth);
+    if (a[i].truth == "none") {
+      ++none;
+      continue;
+    }
+    EXPECT_EQ(a[i].strength, b[i].strength);
+    EXPECT_GE(a[i].strength, 0.2);
+    EXPECT_LE(a[i].strength, 1.0);
+  }
+  // One in four (three effects and none): 50 expected, sd 6.
+  EXPECT_GT(none, 30);
+  EXPECT_LT(none, 70);
+}
+
+TEST(DiagnoseReport, Base64) {
+  EXPECT_EQ(diagnose::base64(""), "");
+  EXPECT_EQ(diagnose::base64("M"), "TQ==");
+  EXPECT_EQ(diagnose::base64("Ma"), "TWE=");
+  EXPECT_EQ(diagnose::base64("Man"), "TWFu");
+  EXPECT_EQ(diagnose::base64(std::string("\xff\x00\x10", 3)), "/wAQ");
+}
+
+}  // namespace
+}  // namespace millsim::test
