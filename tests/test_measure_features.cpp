@@ -47,13 +47,14 @@ Vec3 at(double r, double theta_deg) {
 TEST(TrackZones, KnownSamplesInEachZone) {
   BodySeries b = mill_body();
   // 10 samples at the toe (-30 deg), 20 in the bed (0), 30 at the shoulder (60), then 10
-  // moving -x at 0.5 m/s from the shoulder point, and one last sample (no difference).
+  // moving -x at 1 m/s from the shoulder point (against the shell's motion by 0.5 to
+  // 0.93 m/s along the way, beyond 0.25 omega R = 0.32 m/s), and one last sample (no difference).
   // The steps between blocks go +x, so each block's last sample keeps its block's zone.
   const Vec3 toe = at(0.25, -30), bed = at(0.25, 0), shoulder = at(0.25, 60);
   for (int k = 0; k < 10; ++k) add_track(b, toe);
   for (int k = 0; k < 20; ++k) add_track(b, bed);
   for (int k = 0; k < 30; ++k) add_track(b, shoulder);
-  for (int k = 0; k <= 10; ++k) add_track(b, shoulder - Vec3(0.5 * kTau * k, 0, 0));
+  for (int k = 0; k <= 10; ++k) add_track(b, shoulder - Vec3(1.0 * kTau * k, 0, 0));
   const TrackZones z = track_zones(b, 0, 1e300);
   EXPECT_EQ(z.samples, 70u);
   EXPECT_DOUBLE_EQ(z.toe, 10.0 / 70);
@@ -70,20 +71,21 @@ TEST(TrackZones, KnownSamplesInEachZone) {
   EXPECT_DOUBLE_EQ(j["fractions"]["cascade"].get<double>() + j["fractions"]["shoulder"].get<double>() +
                        j["fractions"]["toe"].get<double>() + j["fractions"]["bed"].get<double>(),
                    1.0);
-  EXPECT_NE(j["definition"].get<std::string>().find("v_x < -0.25 omega R"), std::string::npos) << j["definition"];
+  EXPECT_NE(j["definition"].get<std::string>().find("v . t < -0.25 omega R"), std::string::npos) << j["definition"];
 }
 
 TEST(TrackZones, CascadeThresholdAndOrder) {
   BodySeries b = mill_body();
-  // In the bed (theta = 0): -0.30 m/s is slower than 0.25 omega R = 0.3217 m/s, -0.35 faster.
-  // At the toe moving -x at 0.35 m/s: cascade comes first.
+  // In the bed (theta = 0, where the shell moves +x): -0.30 m/s is slower than
+  // 0.25 omega R = 0.3217 m/s against the shell, -0.35 faster. At the toe (theta = -40)
+  // the shell moves along t = (cos 40, -sin 40): -0.45 m/s along x is 0.345 m/s against it.
   const Vec3 p = at(0.25, 0), q = at(0.25, -40);
   add_track(b, p);
   add_track(b, p - Vec3(0.30 * kTau, 0, 0));  // sample 0: bed
   add_track(b, p);                            // sample 1: +x, bed (from p - ...)
   add_track(b, p - Vec3(0.35 * kTau, 0, 0));  // sample 2: cascade
   add_track(b, q);                            // sample 3: moves -x fast: cascade
-  add_track(b, q - Vec3(0.35 * kTau, 0, 0));  // sample 4: cascade at the toe
+  add_track(b, q - Vec3(0.45 * kTau, 0, 0));  // sample 4: cascade at the toe
   add_track(b, q);                            // sample 5: +x, toe; the last position
   const TrackZones z = track_zones(b, 0, 1e300);
   EXPECT_EQ(z.samples, 6u);
@@ -91,6 +93,23 @@ TEST(TrackZones, CascadeThresholdAndOrder) {
   EXPECT_DOUBLE_EQ(z.cascade, 3.0 / 6);
   EXPECT_DOUBLE_EQ(z.toe, 1.0 / 6);
   EXPECT_DOUBLE_EQ(z.shoulder, 0.0);
+}
+
+TEST(TrackZones, ABodyCarriedUpTheRisingSideIsNotCascade) {
+  BodySeries b = mill_body();
+  // Carried with the shell at 140 degrees (above y = 0.25 R): v = omega z x r has
+  // v_x = -omega y < -0.25 omega R, yet it moves with the shell: shoulder, not cascade.
+  const double R = b.mill_radius, omega = b.mill_speed_percent / 100.0 * std::sqrt(9.81 / R);
+  const Vec3 p = at(0.9 * R, 140);
+  ASSERT_GT(p.y(), 0.25 * R);
+  const Vec3 v(-omega * p.y(), omega * p.x(), 0);
+  ASSERT_LT(v.x(), -0.25 * omega * R);
+  add_track(b, p);
+  add_track(b, p + v * kTau);
+  const TrackZones z = track_zones(b, 0, 1e300);
+  EXPECT_EQ(z.samples, 1u);
+  EXPECT_DOUBLE_EQ(z.shoulder, 1.0);
+  EXPECT_DOUBLE_EQ(z.cascade, 0.0);
 }
 
 TEST(TrackProfile, PercentilesOfTheRimAngles) {

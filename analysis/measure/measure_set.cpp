@@ -93,7 +93,11 @@ MeasureSet load_measure_set(const std::string& spec, const LoadOptions& opt) {
   }
   meta["source"] = file;
   meta["body"] = set.series->body;
-  meta["window_s"] = {mo.from, std::min(mo.to, set.series->track.t.empty() ? 0.0 : set.series->track.t.back())};
+  // The window the samples span, not the one asked for: a lab record that starts at
+  // t = 3 s has 3 s less data than "from 0" says, and the diagnosis scales noise by it.
+  const auto& tt = set.series->track.t;
+  meta["window_s"] = {tt.empty() ? mo.from : std::max(mo.from, tt.front()),
+                      std::min(mo.to, tt.empty() ? 0.0 : tt.back())};
   meta["E_p_reference"] = mo.y0_lowest_shell ? "lowest point of the shell (y0 = -R)" : "mill axis (y0 = 0)";
   set.measurands = compute_measurands(*set.series, mo);
   warn_short_window(file, meta, omega, set.measurands.empty() ? 0 : set.measurands[0].x.size());

@@ -33,12 +33,15 @@ double polar_angle_deg(double x, double y) { return std::atan2(x, -y) * 180 / M_
 TrackZones track_zones(const BodySeries& b, double from, double to, double g) {
   const double R = b.mill_radius;
   const double omega = b.mill_speed_percent / 100.0 * std::sqrt(g / R);
-  const double vx_cascade = zone_rule::kCascadeVx * omega * R;
+  const double vt_cascade = zone_rule::kCascadeVt * omega * R;
   std::size_t n = 0, cascade = 0, shoulder = 0, toe = 0, bed = 0;
   for_each_difference(b, from, to, [&](const Vec3& x, const Vec3& v) {
     ++n;
     const double theta = polar_angle_deg(x.x(), x.y());
-    if (v.x() < vx_cascade)
+    const double r = std::hypot(x.x(), x.y());
+    // The shell's direction of motion at the body: z x r / |r| (the axis itself: +x).
+    const double tx = r > 0 ? -x.y() / r : 1.0, ty = r > 0 ? x.x() / r : 0.0;
+    if (v.x() * tx + v.y() * ty < vt_cascade)
       ++cascade;
     else if (theta >= zone_rule::kShoulderDeg)
       ++shoulder;
@@ -83,9 +86,9 @@ nlohmann::json to_json(const TrackZones& z) {
   char def[400];
   std::snprintf(def, sizeof def,
                 "per track sample k with v = (x_{k+1} - x_k) / tau in the window, theta = atan2(x, -y) in degrees "
-                "(0 at the lowest shell point, + towards +x), omega = (N/100) sqrt(g/R): cascade if v_x < %g omega R; "
+                "(0 at the lowest shell point, + towards +x), omega = (N/100) sqrt(g/R), t = z x r/|r|: cascade if v . t < %g omega R; "
                 "else shoulder if theta >= %g; else toe if theta < %g; else bed",
-                zone_rule::kCascadeVx, zone_rule::kShoulderDeg, zone_rule::kToeDeg);
+                zone_rule::kCascadeVt, zone_rule::kShoulderDeg, zone_rule::kToeDeg);
   return {{"definition", def},
           {"samples", z.samples},
           {"fractions", {{"cascade", z.cascade}, {"shoulder", z.shoulder}, {"toe", z.toe}, {"bed", z.bed}}}};

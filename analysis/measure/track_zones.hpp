@@ -13,13 +13,13 @@ namespace millsim::measure {
 
 // The zone rule's thresholds, all in one place.
 namespace zone_rule {
-// The bed moves with the shell, +x at the bottom at up to omega R; a body moving -x
-// faster than a quarter of the shell speed is going against that motion, so it is in
-// the free-surface flow (cascade or cataract). A quarter keeps the track's noise and
-// the slow slip of the bed against the shell out of it. The price: a body still carried
-// by a lifter above y = 0.25 R moves -x that fast too (carried, v_x = -omega y) and
-// counts as cascade.
-inline constexpr double kCascadeVx = -0.25;  // times omega R
+// The bed moves with the shell: at the body's place the shell's rigid rotation goes
+// along t = z x r/|r| (+x at the bottom) at omega |r|. A body moving against that
+// direction faster than a quarter of the shell speed, v . t < -0.25 omega R, is in the
+// free-surface flow (cascade or cataract). Along t rather than along x, so a body
+// carried up by a lifter (v along +t) is never counted as cascade; a quarter keeps the
+// track's noise and the slow slip of the bed against the shell out of it.
+inline constexpr double kCascadeVt = -0.25;  // times omega R, along the shell's direction of motion
 // Beyond 45 degrees up the rising side the charge is lifted more than it is carried
 // along the bottom: the shoulder. Below -15 degrees, on the falling side, is where
 // the cascade lands: the toe. In between, the bulk carried with the shell: the bed.
