@@ -374,7 +374,11 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
     for (auto& f : v) {
       const int k = static_cast<int>(f.effects.size());
       f.score = f.m2ll + k * d.penalty;
-      f.p_residual = chi2_sf(f.chi2, F - k);
+      // With the covariance estimated from `dof` seed differences, a standardized
+      // residual is t- rather than normal-distributed: E z^2 = dof / (dof - 2). Scaled
+      // back, so a small library does not call every record unexplained.
+      const double t_scale = d.noise.dof > 2 ? (d.noise.dof - 2.0) / d.noise.dof : 0.0;
+      f.p_residual = chi2_sf(f.chi2 * t_scale, F - k);
     }
     std::sort(v.begin(), v.end(), [](const ModelFit& a, const ModelFit& b) { return a.score < b.score; });
     double z = 0;

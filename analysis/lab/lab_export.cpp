@@ -83,4 +83,33 @@ void export_lab(const measure::BodySeries& b, const std::string& folder, const E
   fs::rename(tmp, folder);
 }
 
+void keep_from(measure::BodySeries& b, double from) {
+  auto cut3 = [&](measure::TimeSeries3& s) {
+    std::size_t k = 0;
+    while (k < s.t.size() && s.t[k] < from) ++k;
+    s.t.erase(s.t.begin(), s.t.begin() + static_cast<long>(k));
+    s.v.erase(s.v.begin(), s.v.begin() + static_cast<long>(k));
+  };
+  cut3(b.gyro);
+  if (b.gyro_truth) cut3(*b.gyro_truth);
+  cut3(b.track);
+  if (b.accel_1) cut3(*b.accel_1);
+  if (b.accel_2) cut3(*b.accel_2);
+  if (b.temperature_t && b.temperature) {
+    std::size_t k = 0;
+    while (k < b.temperature_t->size() && (*b.temperature_t)[k] < from) ++k;
+    b.temperature_t->erase(b.temperature_t->begin(), b.temperature_t->begin() + static_cast<long>(k));
+    b.temperature->erase(b.temperature->begin(), b.temperature->begin() + static_cast<long>(k));
+  }
+  if (b.drive_torque) {
+    auto& d = *b.drive_torque;
+    std::size_t k = 0;
+    while (k < d.t.size() && d.t[k] < from) ++k;
+    d.t.erase(d.t.begin(), d.t.begin() + static_cast<long>(k));
+    d.torque.erase(d.torque.begin(), d.torque.begin() + static_cast<long>(k));
+    for (auto& p : d.part_torque) p.erase(p.begin(), p.begin() + static_cast<long>(k));
+  }
+}
+
+
 }  // namespace millsim::lab

@@ -20,4 +20,8 @@ struct ExportOptions {
 // torque.csv (with a torque_PART column per mill part) where the series has them.
 void export_lab(const measure::BodySeries& b, const std::string& folder, const ExportOptions& opt = {});
 
+// Drops every sample before `from` (s): a lab records the mill turning steadily, so a
+// run's settling and spin-up are not part of the record it stands in for.
+void keep_from(measure::BodySeries& b, double from);
+
 }  // namespace millsim::lab
