@@ -370,6 +370,24 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
       d.explained[r.effect->name][lab.names[a]] = gap != 0 ? at[a] / gap : 0.0;
     }
   }
+  for (const Response& r : resp) {
+    const Eigen::VectorXd f0 = restrict(r.at(0.0), c.idx);
+    auto shift2 = [&](double x) {
+      const Eigen::VectorXd dx = restrict(r.at(x), c.idx) - f0;
+      return dx.dot((lab.cov + r.h(x) * c.s).llt().solve(dx));
+    };
+    nlohmann::json e = {{"weakest_detectable", nullptr}, {"shift_at_prior_end", std::sqrt(shift2(1.0))}};
+    // From the null outwards along the prior: the first strength whose shift beats the penalty.
+    const double x_end = std::abs(r.x_max) >= std::abs(r.x_min) ? r.x_max : r.x_min;
+    for (int i = 1; i <= 200; ++i) {
+      const double x = x_end * i / 200.0;
+      if (shift2(x) >= d.penalty) {
+        e["weakest_detectable"] = strength_at(*r.effect, x);
+        break;
+      }
+    }
+    d.detectability[r.effect->name] = e;
+  }
   auto finish = [&](std::vector<ModelFit>& v) {
     for (auto& f : v) {
       const int k = static_cast<int>(f.effects.size());
@@ -469,6 +487,7 @@ nlohmann::json to_json(const Diagnosis& d) {
   }
   j["signatures_sd_per_prior_span"] = d.signatures;
   j["gap_fraction_explained"] = d.explained;
+  j["detectability"] = d.detectability;
   return j;
 }
 

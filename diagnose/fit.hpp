@@ -78,6 +78,11 @@ struct Diagnosis {
   bool pairs_tried = false;
   nlohmann::json signatures;             // effect -> measurand -> change over the prior, in seed sd
   nlohmann::json explained;              // effect -> measurand -> fraction of the gap
+  // effect -> {"weakest_detectable", "shift_at_prior_end"}: the strength nearest the null
+  // whose change alone, against this lab's and the library's noise, would beat the base
+  // by the penalty (null: none in the prior), and the change at the prior's far end in
+  // units of that noise (Mahalanobis). A property of the library and the lab's length only.
+  nlohmann::json detectability;
   NoiseModel noise;
   double window_ratio = 1;
 };

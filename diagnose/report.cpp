@@ -241,8 +241,12 @@ void write_report(const std::string& out, const nlohmann::json& rep, const nlohm
   h << "<h2>Which: the effects ranked</h2><p>Score = -2 log likelihood + " << num(rep["penalty_per_strength"], "%.2f")
     << " per fitted strength (chi-square 1 at 5 % over the effects: an effect must beat the base by that much)."
     << (rep["pairs_tried"].get<bool>() ? " No single effect sufficed: pairs were tried." : "")
+    << " Weakest detectable: the strength nearest the null whose change alone would beat the base by that"
+       " penalty, against this record's noise; shift at prior end: the change across the whole prior, in units"
+       " of that noise."
     << "</p><table id=\"ranking\"><tr><th>rank</th><th class=\"l\">model</th><th>weight</th><th>score</th>"
-       "<th>residual chi2</th><th>p (residual)</th><th class=\"l\">fitted strength (95 %)</th></tr>\n";
+       "<th>residual chi2</th><th>p (residual)</th><th class=\"l\">fitted strength (95 %)</th>"
+       "<th>weakest detectable</th><th>shift at prior end</th></tr>\n";
   int rank = 0;
   for (const auto& r : rep["ranking"]) {
     std::string st;
@@ -252,7 +256,14 @@ void write_report(const std::string& out, const nlohmann::json& rep, const nlohm
               num(s["ci95"][1]) + "] " + esc(s["unit"].get<std::string>()) + "; ";
     h << "<tr><td>" << ++rank << "</td><td class=\"l\">" << esc(r["model"].get<std::string>()) << "</td><td>"
       << num(r["weight"], "%.3f") << "</td><td>" << num(r["score"], "%.2f") << "</td><td>" << num(r["chi2"], "%.1f")
-      << "</td><td>" << num(r["p_residual"], "%.2g") << "</td><td class=\"l\">" << st << "</td></tr>\n";
+      << "</td><td>" << num(r["p_residual"], "%.2g") << "</td><td class=\"l\">" << st << "</td>";
+    const std::string m = r["model"].get<std::string>();
+    if (rep.contains("detectability") && rep["detectability"].contains(m))
+      h << "<td>" << num(rep["detectability"][m]["weakest_detectable"]) << "</td><td>"
+        << num(rep["detectability"][m]["shift_at_prior_end"], "%.1f") << "</td>";
+    else
+      h << "<td></td><td></td>";
+    h << "</tr>\n";
     if (rank == 25) break;
   }
   h << "</table>\n";

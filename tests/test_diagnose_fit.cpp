@@ -159,6 +159,22 @@ TEST(DiagnoseFit, AGapNoEffectCanMakeIsNoneOfThese) {
   EXPECT_LT(d.gaps[5].z, 15);
 }
 
+TEST(DiagnoseFit, DetectabilityFollowsTheSignatures) {
+  Synthetic s;
+  const auto lib = s.library();
+  const auto d = diagnose::diagnose(diagnose::library_groups(lib, s.fx), s.fx, as_measure(s.record({0, 0, 0})), "synthetic");
+  // linear_a moves (4, -3, 0, 1, 0, 0) seed sd at full strength, measurands 0 and 1
+  // correlated 0.5: Mahalanobis length about sqrt(50 / (1 + h(1))) ~ 6; it beats the
+  // penalty chi2_1(1 - 0.05/3) = 5.7 from x ~ sqrt(5.7 (1 + h) / 50) ~ 0.4.
+  const auto& a = d.detectability["linear_a"];
+  EXPECT_GT(a["shift_at_prior_end"].get<double>(), 4);
+  EXPECT_LT(a["shift_at_prior_end"].get<double>(), 8);
+  EXPECT_GT(a["weakest_detectable"].get<double>(), 0.25);
+  EXPECT_LT(a["weakest_detectable"].get<double>(), 0.6);
+  // curved moves as x^2: detectable only further out than linear_a.
+  EXPECT_GT(d.detectability["curved"]["weakest_detectable"].get<double>(), a["weakest_detectable"].get<double>());
+}
+
 TEST(DiagnoseFit, ALongerLabRecordIsLessNoisy) {
   Synthetic s;
   const auto lib = s.library();
