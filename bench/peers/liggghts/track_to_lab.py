@@ -11,6 +11,11 @@ series go through the same `millsim measure` / `millsim compare`.
         what LIGGGHTS has) E_r = 1/2 I |w|^2 does not depend on the frame. track.csv: x, y
         of the centre (mill cross-section, origin on the axis, y up, x positive on the
         rising side for millsim's counter-clockwise turn seen from +z, as millsim writes it).
+        --gyro-noise SD --gyro-range R --seed N: the gyro series through a gyro model (white
+        noise, then saturation at +-R per axis, in LIGGGHTS' world frame: it has no
+        orientations), so the folder reads like an instrument's and not like the truth.
+        OUT/torque.csv: the motor's torque per part and in all, minus the charge's torque about
+        the axis on each mesh (log.liggghts' tz_avg_PART, the same sign as millsim's /mill/torque).
     track_to_lab.py trim IN OUT --from S
         copies a lab folder (e.g. from millsim export-lab) keeping rows with t >= S.
 Rows with t < S are left out of both (the spin-up).
@@ -18,6 +23,7 @@ Rows with t < S are left out of both (the spin-up).
 import argparse
 import json
 import os
+import random
 import shutil
 import sys
 
@@ -68,6 +74,14 @@ def liggghts(a):
         f.write("lifters = %d\n" % a.lifters)
         f.write("camera_rate = %.17g\n" % (1.0 / (c_every * dt)))
     ng = nc = 0
+    rng = random.Random(a.seed)
+
+    def gyro(w):
+        if a.gyro_noise > 0:
+            w = [x + rng.gauss(0.0, a.gyro_noise) for x in w]
+        if a.gyro_range > 0:
+            w = [max(-a.gyro_range, min(a.gyro_range, x)) for x in w]
+        return w
     with open(os.path.join(a.out, "gyro.csv"), "w") as fg, open(os.path.join(a.out, "track.csv"), "w") as fc:
         fg.write("t,wx,wy,wz\n")
         fc.write("t,x,y\n")
@@ -76,12 +90,28 @@ def liggghts(a):
             if t < a.start - 1e-9:
                 continue
             if step % g_every == 0:
-                fg.write("%.17g,%.10g,%.10g,%.10g\n" % (t, v[7], v[8], v[9]))
+                w = gyro([v[7], v[8], v[9]])
+                fg.write("%.17g,%.10g,%.10g,%.10g\n" % (t, w[0], w[1], w[2]))
                 ng += 1
             if step % c_every == 0:
                 fc.write("%.17g,%.10g,%.10g\n" % (t, v[1], v[2]))
                 nc += 1
-    print("track_to_lab: %s -> %s: %d gyro, %d camera samples from t = %g s" % (a.dir, a.out, ng, nc, a.start))
+    nt = 0
+    if os.path.exists(os.path.join(a.dir, "log.liggghts")):
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        from summarize import read_liggghts  # noqa: E402
+        _setup, rows, _loop = read_liggghts(a.dir)
+        parts = [m["name"] for m in setup["meshes"]]
+        with open(os.path.join(a.out, "torque.csv"), "w") as ft:
+            ft.write("t,torque," + ",".join("torque_" + n for n in parts) + "\n")
+            for r in rows:
+                if r["time"] < a.start - 1e-9 or r["step"] == 0:
+                    continue   # step 0: the average over no interval
+                tz = [-r["tz_avg_" + n] for n in parts]
+                ft.write("%.17g,%.10g,%s\n" % (r["time"], sum(tz), ",".join("%.10g" % x for x in tz)))
+                nt += 1
+    print("track_to_lab: %s -> %s: %d gyro, %d camera, %d torque samples from t = %g s"
+          % (a.dir, a.out, ng, nc, nt, a.start))
 
 
 def trim(a):
@@ -119,6 +149,9 @@ def main():
     p.add_argument("--from", dest="start", type=float, default=0.0)
     p.add_argument("--speed-percent", type=float, default=60.0)
     p.add_argument("--lifters", type=int, default=12)
+    p.add_argument("--gyro-noise", type=float, default=0.0)
+    p.add_argument("--gyro-range", type=float, default=0.0)
+    p.add_argument("--seed", type=int, default=1)
     q = sub.add_parser("trim")
     q.add_argument("dir")
     q.add_argument("out")
