@@ -145,6 +145,55 @@ NoiseModel noise_model(const Groups& g, const std::vector<std::string>& names_in
   nm.cov = nm.sd.asDiagonal() * rs * nm.sd.asDiagonal();
   for (int j : keep) nm.names.push_back(names_in[j]);
   nm.dof = dof;
+  // The calibration: each library run held out in turn, its deviation from the mean of
+  // its setting's other seeds judged against the covariance pooled without it (shrunk
+  // by the same lambda). The estimated covariance's own noise inflates such lengths,
+  // the more so the nearer the measurand count comes to the degrees of freedom; the
+  // mean length over F is the factor, measured rather than taken from a formula that
+  // knows nothing of the shrinkage.
+  std::vector<std::vector<Eigen::VectorXd>> ys(g.runs.size());
+  for (std::size_t k = 0; k < g.runs.size(); ++k)
+    for (const auto& r : g.runs[k]) {
+      Eigen::VectorXd y(F);
+      for (int a = 0; a < F; ++a) y[a] = r.at(nm.names[a]);
+      ys[k].push_back(y);
+    }
+  Eigen::MatrixXd raw = Eigen::MatrixXd::Zero(F, F);  // sum of within-setting outer products
+  std::vector<Eigen::VectorXd> means(g.runs.size());
+  for (std::size_t k = 0; k < ys.size(); ++k) {
+    if (ys[k].size() < 2) continue;
+    means[k] = Eigen::VectorXd::Zero(F);
+    for (const auto& y : ys[k]) means[k] += y;
+    means[k] /= static_cast<double>(ys[k].size());
+    for (const auto& y : ys[k]) raw += (y - means[k]) * (y - means[k]).transpose();
+  }
+  double qsum = 0;
+  int held = 0;
+  for (std::size_t k = 0; k < ys.size(); ++k) {
+    const int n = static_cast<int>(ys[k].size());
+    if (n < 2) continue;
+    for (int i = 0; i < n; ++i) {
+      // Without run i: its setting's scatter about the others' mean, one dof fewer.
+      Eigen::VectorXd m_others = (means[k] * n - ys[k][i]) / (n - 1);
+      Eigen::MatrixXd s_wo = raw;
+      for (int j = 0; j < n; ++j) s_wo -= (ys[k][j] - means[k]) * (ys[k][j] - means[k]).transpose();
+      for (int j = 0; j < n; ++j)
+        if (j != i) s_wo += (ys[k][j] - m_others) * (ys[k][j] - m_others).transpose();
+      const int dof_wo = dof - 1;
+      if (dof_wo < 2) continue;
+      s_wo /= dof_wo;
+      Eigen::VectorXd sd = s_wo.diagonal().cwiseMax(1e-300).cwiseSqrt();
+      Eigen::MatrixXd rr = sd.asDiagonal().inverse() * s_wo * sd.asDiagonal().inverse();
+      rr *= (1 - nm.shrinkage);
+      rr.diagonal().setOnes();
+      const Eigen::MatrixXd c_wo = sd.asDiagonal() * rr * sd.asDiagonal() * (1.0 + 1.0 / (n - 1));
+      const Eigen::VectorXd e = ys[k][i] - m_others;
+      qsum += e.dot(c_wo.llt().solve(e));
+      ++held;
+    }
+  }
+  nm.held_out = held;
+  if (held > 0) nm.calibration = std::max(1.0, qsum / held / F);
   return nm;
 }
 
@@ -234,7 +283,7 @@ Eigen::VectorXd restrict(const Eigen::VectorXd& v, const std::vector<int>& idx) 
 }
 
 double eval(const Context& c, const Eigen::VectorXd& pred, double h, double* chi2) {
-  return m2ll(c.lab.y - pred, c.lab.cov + h * c.s, chi2);
+  return m2ll(c.lab.y - pred, c.nm.calibration * (c.lab.cov + h * c.s), chi2);
 }
 
 ModelFit fit_single(const Context& c, const Response& r) {
@@ -374,7 +423,7 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
     const Eigen::VectorXd f0 = restrict(r.at(0.0), c.idx);
     auto shift2 = [&](double x) {
       const Eigen::VectorXd dx = restrict(r.at(x), c.idx) - f0;
-      return dx.dot((lab.cov + r.h(x) * c.s).llt().solve(dx));
+      return dx.dot((d.noise.calibration * (lab.cov + r.h(x) * c.s)).llt().solve(dx));
     };
     nlohmann::json e = {{"weakest_detectable", nullptr}, {"shift_at_prior_end", std::sqrt(shift2(1.0))}};
     // From the null outwards along the prior: the first strength whose shift beats the penalty.
@@ -392,11 +441,8 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
     for (auto& f : v) {
       const int k = static_cast<int>(f.effects.size());
       f.score = f.m2ll + k * d.penalty;
-      // With the covariance estimated from `dof` seed differences, a standardized
-      // residual is t- rather than normal-distributed: E z^2 = dof / (dof - 2). Scaled
-      // back, so a small library does not call every record unexplained.
-      const double t_scale = d.noise.dof > 2 ? (d.noise.dof - 2.0) / d.noise.dof : 0.0;
-      f.p_residual = chi2_sf(f.chi2 * t_scale, F - k);
+      // chi2 is already divided by the noise model's calibration (the held-out seeds').
+      f.p_residual = chi2_sf(f.chi2, F - k);
     }
     std::sort(v.begin(), v.end(), [](const ModelFit& a, const ModelFit& b) { return a.score < b.score; });
     double z = 0;
@@ -467,6 +513,8 @@ nlohmann::json to_json(const Diagnosis& d) {
   j["window_ratio_library_to_lab"] = std::isfinite(d.window_ratio) ? nlohmann::json(d.window_ratio) : nlohmann::json();
   j["noise"] = {{"dof", d.noise.dof},
                 {"shrinkage", d.noise.shrinkage},
+                {"calibration", d.noise.calibration},
+                {"held_out_runs", d.noise.held_out},
                 {"dropped_constant", d.noise.dropped}};
   for (const auto& g : d.gaps)
     j["gaps"].push_back({{"measurand", g.name}, {"lab", g.lab}, {"base", g.model}, {"gap", g.gap}, {"sd", g.sd},

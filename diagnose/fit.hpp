@@ -23,6 +23,11 @@ struct NoiseModel {
   Eigen::MatrixXd cov;  // shrunk
   double shrinkage = 0;
   int dof = 0;
+  // Held-out seeds' mean squared Mahalanobis length over the measurand count: how much
+  // a quadratic form with this estimated covariance over-states a true one (with 44
+  // measurands and 64 degrees of freedom, about 3). Every likelihood divides by it.
+  double calibration = 1;
+  int held_out = 0;
   std::vector<std::string> dropped;  // constant in every run: carry no information
 };
 

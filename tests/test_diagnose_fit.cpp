@@ -101,6 +101,29 @@ TEST(DiagnoseFit, NoiseModelRecoversTheSeedSpreadAndIgnoresForeignRuns) {
   EXPECT_NEAR(r01 / (1 - nm.shrinkage), 0.5, 0.12);
   EXPECT_GT(nm.shrinkage, 0.1);
   EXPECT_LT(nm.shrinkage, 0.4);
+  // 208 degrees of freedom for 6 measurands: held-out seeds' lengths barely inflated
+  // (Wishart: dof / (dof - F - 1) = 1.035).
+  EXPECT_EQ(nm.held_out, 200 + 18);
+  EXPECT_GE(nm.calibration, 1.0);
+  EXPECT_LT(nm.calibration, 1.15);
+}
+
+TEST(DiagnoseFit, ASmallLibraryIsCalibratedByItsHeldOutSeeds) {
+  // 16 degrees of freedom for 6 measurands: an estimated covariance over-states
+  // Mahalanobis lengths by about 15 / 8 = 1.9 unshrunk; the shrinkage (about 0.4 here)
+  // takes most of that away, and what is left is measured.
+  double mean = 0;
+  for (int t = 0; t < 20; ++t) {
+    Synthetic s;
+    s.rng.seed(900 + t);
+    const auto lib = s.library();
+    const auto nm = diagnose::noise_model(diagnose::library_groups(lib, s.fx),
+                                          {"E_p.mean", "E_p.sd", "E_p.skewness", "E_k.mean", "E_k.sd", "E_k.skewness"});
+    EXPECT_EQ(nm.dof, 16);
+    mean += nm.calibration / 20;
+  }
+  EXPECT_GT(mean, 1.05);
+  EXPECT_LT(mean, 2.2);
 }
 
 TEST(DiagnoseFit, AnAddedEffectIsFoundWithItsStrength) {
