@@ -115,7 +115,7 @@ nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, co
       lab::export_lab(b, lab);
     }
     PipelineOptions po = o.pipeline;
-    po.confirm_seed0 = 200000 + 100 * static_cast<std::int64_t>(c.index);
+    po.confirm_seed0 = 3000000 + 100 * static_cast<std::int64_t>(c.index);
     const nlohmann::json rep = diagnose_lab(lib, lab, dir, po);
     nlohmann::json s = score_case(c, rep);
     s["case"] = c.index;

@@ -64,6 +64,26 @@ std::vector<double> library_strengths(const Effect& e, int levels) {
   return s;
 }
 
+std::vector<std::int64_t> setting_seeds(const EffectsFile& fx, const std::vector<std::string>& effects,
+                                        const std::vector<double>& strengths) {
+  std::vector<std::int64_t> out;
+  if (effects.empty()) {
+    for (int k = 1; k <= fx.base_seeds; ++k) out.push_back(k);
+    return out;
+  }
+  std::string key;
+  for (std::size_t i = 0; i < effects.size(); ++i) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.17g", strengths[i]);
+    key += effects[i] + "=" + b + ";";
+  }
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+  for (unsigned char c : key) h = (h ^ c) * 1099511628211ull;
+  const std::int64_t first = 1000 + static_cast<std::int64_t>(h % 9890) * 100;
+  for (int k = 0; k < fx.seeds; ++k) out.push_back(first + k);
+  return out;
+}
+
 EffectsFile load_effects(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot read the effects file");

@@ -44,4 +44,13 @@ double strength_at(const Effect& e, double x);
 // The strengths the library runs: `levels` evenly spaced over the prior (on the axis).
 std::vector<double> library_strengths(const Effect& e, int levels);
 
+// The seeds the library runs a setting at (no effects: the base scene). The base gets
+// 1 .. base_seeds; every other setting seeds of its own, from a hash of its effects and
+// strengths (1000 .. 999999), never another setting's: with shared seeds the settings'
+// seed-to-seed deviations would be one deviation repeated, and the pooled noise model
+// would count one degree of freedom many times. Confirmations and blind labs use
+// seeds from 1000000 up.
+std::vector<std::int64_t> setting_seeds(const EffectsFile& fx, const std::vector<std::string>& effects,
+                                        const std::vector<double>& strengths);
+
 }  // namespace millsim::diagnose

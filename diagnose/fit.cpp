@@ -70,11 +70,12 @@ double Response::h(double x) const {
 Groups library_groups(const std::vector<LibraryRun>& runs, const EffectsFile& fx) {
   Groups g;
   std::map<std::string, int> at;
-  const int max_seed = std::max(fx.seeds, fx.base_seeds);
   for (const auto& r : runs) {
     // Only the library's own seeds: a confirmation or a blind lab at a library
     // strength must not become part of the model it is judged against.
-    if (r.origin != "library" || r.seed < 1 || r.seed > max_seed) continue;
+    if (r.origin != "library") continue;
+    const auto own = setting_seeds(fx, r.effects, r.strengths);
+    if (std::find(own.begin(), own.end(), r.seed) == own.end()) continue;
     std::string label;
     for (const auto& e : r.effects) label += (label.empty() ? "" : "+") + e;
     if (label.empty()) label = "base";

@@ -100,16 +100,17 @@ int Library::size() const {
 }
 
 sweep::Counts Library::build() {
-  std::vector<std::int64_t> base_seeds, seeds;
-  for (int k = 1; k <= fx_.base_seeds; ++k) base_seeds.push_back(k);
-  for (int k = 1; k <= fx_.seeds; ++k) seeds.push_back(k);
-  // Points first (one catalogue change each), then every missing run at once, so
-  // all the library's runs share the workers rather than one effect at a time.
-  s_->catalogue().add_points(s_->plan(), {point_of(Setting{})}, "library", base_seeds);
-  std::vector<sweep::Point> pts;
+  // Points first (one catalogue change each, with its own seeds), then every missing
+  // run at once, so all the library's runs share the workers.
+  std::vector<Setting> all = {Setting{}};
   for (const Effect& e : fx_.effects)
-    for (double v : library_strengths(e, fx_.levels)) pts.push_back(point_of(Setting{{&e}, {v}}));
-  return s_->run_points(pts, "library", seeds);
+    for (double v : library_strengths(e, fx_.levels)) all.push_back(Setting{{&e}, {v}});
+  for (const Setting& s : all) {
+    std::vector<std::string> names;
+    for (const Effect* e : s.effects) names.push_back(e->name);
+    s_->catalogue().add_points(s_->plan(), {point_of(s)}, "library", setting_seeds(fx_, names, s.strengths));
+  }
+  return s_->run_points({}, "library");
 }
 
 std::vector<Library::Finished> Library::run(const Setting& setting, const std::vector<std::int64_t>& seeds,

@@ -94,7 +94,7 @@ nlohmann::json diagnose_lab(Library& lib, const std::string& lab_spec, const std
   rep["lab_measurands_not_in_library"] = unused;
   std::vector<nlohmann::json> base;
   for (const auto& r : all)
-    if (r.origin == "library" && r.effects.empty() && r.seed <= lib.effects().base_seeds) base.push_back(r.measure);
+    if (r.origin == "library" && r.effects.empty() && r.seed >= 1 && r.seed <= lib.effects().base_seeds) base.push_back(r.measure);
   rep["library"] = {{"runs", all.size()}, {"base_runs", base.size()}, {"dir", lib.session().catalogue().path()}};
 
   // The instrument's range: how much of the spin it hides, on both sides.

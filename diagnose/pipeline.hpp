@@ -14,7 +14,7 @@ namespace millsim::diagnose {
 
 struct PipelineOptions {
   int confirm_seeds = 4;              // fresh seeds for the before/after check; 0 = none
-  std::int64_t confirm_seed0 = 100001;  // the first of them (library seeds are small)
+  std::int64_t confirm_seed0 = 2000001;  // the first of them (library seeds stay below 1000000)
   bool html = true;                   // report.html and its figures; false: report.json only
   DiagnoseOptions fit;
 };

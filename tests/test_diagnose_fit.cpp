@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <set>
 
 #include "diagnose/blind.hpp"
 #include "diagnose/effects.hpp"
@@ -70,11 +71,13 @@ struct Synthetic {
     for (int s = 1; s <= fx.base_seeds; ++s) runs.push_back({{}, {}, s, "library", as_measure(record({0, 0, 0}))});
     for (int e = 0; e < 3; ++e)
       for (double st : diagnose::library_strengths(fx.effects[e], fx.levels))
-        for (int s = 1; s <= fx.seeds; ++s) {
+        for (std::int64_t s : diagnose::setting_seeds(fx, {fx.effects[e].name}, {st})) {
           std::vector<double> x(3, 0.0);
           x[e] = st;
           runs.push_back({{fx.effects[e].name}, {st}, s, "library", as_measure(record(x))});
         }
+    // A library run at a seed not its setting's (a stray, or another library's) is left out.
+    runs.push_back({{"linear_a"}, {1.0}, 1, "library", as_measure(record({50, 0, 0}))});
     // A confirmation run and a lab at a library strength must not enter the model.
     runs.push_back({{"linear_a"}, {1.0}, 100001, "confirm", as_measure(record({50, 0, 0}))});
     runs.push_back({{}, {}, 1000000, "lab", as_measure(record({50, 0, 0}))});
@@ -210,6 +213,22 @@ TEST(DiagnoseFit, ALongerLabRecordIsLessNoisy) {
   const auto t = diagnose::lab_data(table, "table", nm, 50);
   ASSERT_EQ(t.names.size(), 1u);
   EXPECT_NEAR(std::sqrt(t.cov(0, 0)), 0.1 / 1.959964, 1e-9);
+}
+
+TEST(DiagnoseEffects, EverySettingHasSeedsOfItsOwn) {
+  Synthetic s;
+  std::set<std::int64_t> seen;
+  for (std::int64_t k = 1; k <= s.fx.base_seeds; ++k) seen.insert(k);
+  EXPECT_EQ(diagnose::setting_seeds(s.fx, {}, {}), (std::vector<std::int64_t>{1, 2, 3, 4, 5, 6, 7, 8}));
+  for (const auto& e : s.fx.effects)
+    for (double st : diagnose::library_strengths(e, 3))
+      for (std::int64_t k : diagnose::setting_seeds(s.fx, {e.name}, {st})) {
+        EXPECT_GE(k, 1000);
+        EXPECT_LT(k, 1000000);
+        EXPECT_TRUE(seen.insert(k).second) << e.name << " " << st << " seed " << k;
+      }
+  // The same setting always gets the same seeds (a resumed or shared library finds its runs).
+  EXPECT_EQ(diagnose::setting_seeds(s.fx, {"linear_a"}, {0.6}), diagnose::setting_seeds(s.fx, {"linear_a"}, {0.6}));
 }
 
 TEST(DiagnoseEffects, AxisAndStrengthsFollowTheScale) {
