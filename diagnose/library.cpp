@@ -105,12 +105,14 @@ sweep::Counts Library::build() {
   std::vector<Setting> all = {Setting{}};
   for (const Effect& e : fx_.effects)
     for (double v : library_strengths(e, fx_.levels)) all.push_back(Setting{{&e}, {v}});
+  std::vector<sweep::Point> pts;
   for (const Setting& s : all) {
     std::vector<std::string> names;
     for (const Effect* e : s.effects) names.push_back(e->name);
     s_->catalogue().add_points(s_->plan(), {point_of(s)}, "library", setting_seeds(fx_, names, s.strengths));
+    pts.push_back(point_of(s));
   }
-  return s_->run_points({}, "library");
+  return s_->run_points(pts, "library", {}, true);
 }
 
 std::vector<Library::Finished> Library::run(const Setting& setting, const std::vector<std::int64_t>& seeds,
@@ -121,10 +123,14 @@ std::vector<Library::Finished> Library::run(const Setting& setting, const std::v
 std::vector<std::vector<Library::Finished>> Library::run_batch(const std::vector<Setting>& settings,
                                                                const std::vector<std::vector<std::int64_t>>& seeds,
                                                                const std::string& origin, sweep::Counts* counts) {
-  // One catalogue change per setting (its own seeds), then every missing run at once.
-  for (std::size_t k = 0; k < settings.size(); ++k)
+  // One catalogue change per setting (its own seeds), then their missing runs at once;
+  // nothing else that is pending (an interrupted diagnosis's confirmation).
+  std::vector<sweep::Point> pts;
+  for (std::size_t k = 0; k < settings.size(); ++k) {
     s_->catalogue().add_points(s_->plan(), {point_of(settings[k])}, origin, seeds[k]);
-  const sweep::Counts c = s_->run_points({}, origin);
+    pts.push_back(point_of(settings[k]));
+  }
+  const sweep::Counts c = s_->run_points(pts, origin, {}, true);
   if (counts) *counts = c;
   std::map<std::string, std::int64_t> point_of_key;
   for (const auto& r : s_->catalogue().points()) point_of_key[nlohmann::json(r.values).dump()] = r.point;

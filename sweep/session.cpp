@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <set>
 #include <thread>
 
 #include "core/error.hpp"
@@ -63,11 +64,19 @@ RunRow Session::row_of(const JobResult& r) const {
 }
 
 Counts Session::run_points(const std::vector<Point>& points, const std::string& origin,
-                           const std::vector<std::int64_t>& seeds) {
-  cat_->add_points(plan_, points, origin, seeds);
+                           const std::vector<std::int64_t>& seeds, bool only_these) {
+  if (!only_these) cat_->add_points(plan_, points, origin, seeds);
+  std::set<std::int64_t> wanted;
+  if (only_these) {
+    std::set<std::string> keys;
+    for (const auto& p : points) keys.insert(nlohmann::json(p.values).dump());
+    for (const auto& p : cat_->points())
+      if (keys.count(nlohmann::json(p.values).dump())) wanted.insert(p.point);
+  }
   std::vector<JobSpec> todo;
   Counts c;
   for (const RunRow& r : cat_->runs()) {
+    if (only_these && !wanted.count(r.point)) continue;
     ++c.total;
     if (r.status == "done") {
       ++c.done;

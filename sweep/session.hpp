@@ -28,9 +28,12 @@ class Session {
   ~Session();
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
-  // Adds the points (and their seeds' runs) and runs every run not finished yet.
+  // Adds the points (and their seeds' runs) and runs every run not finished yet. With
+  // `only_these`, the points are already in the catalogue (each with its own seeds) and
+  // only their runs are run: a diagnosis's confirmation must not run what an
+  // interrupted one left pending.
   Counts run_points(const std::vector<Point>& points, const std::string& origin,
-                    const std::vector<std::int64_t>& seeds = {});
+                    const std::vector<std::int64_t>& seeds = {}, bool only_these = false);
   Catalogue& catalogue() { return *cat_; }
   const SweepPlan& plan() const { return plan_; }
   const std::optional<Target>& target() const { return target_; }
