@@ -1,0 +1,42 @@
+#!/usr/bin/python3
+"""Markdown tables of diagnose-blind results: the bars, per truth, what was confused.
+    summarize.py BLIND_DIR [BLIND_DIR ...]"""
+import collections
+import json
+import os
+import sys
+
+for d in sys.argv[1:]:
+    p = os.path.join(d, "blind.json")
+    if not os.path.exists(p):
+        print("%s: no blind.json\n" % d)
+        continue
+    b = json.load(open(p))
+    s = b["summary"]
+    pct = lambda v: "-" if v is None else "%.0f %%" % (100 * v)
+    print("### %s\n" % d)
+    print("| cases | top-1 | top-3 | none right | interval holds | right with <= 1 failing after |")
+    print("|---|---|---|---|---|---|")
+    print("| %d (%d none) | %s | %s | %s | %s | %s |\n" % (
+        s["cases"], s["none_cases"], pct(s["top1"]), pct(s["top3"]), pct(s["none_right"]),
+        pct(s["interval_holds"]), pct(s["right_diagnoses_with_at_most_1_failing_after"])))
+    rows = [c for c in b["cases"] if "error" not in c]
+    by = collections.defaultdict(list)
+    for c in rows:
+        by[c["truth"]].append(c)
+    print("| truth | cases | said (rank of the truth) | strengths drawn (fitted, 95 %) |")
+    print("|---|---|---|---|")
+    for t in sorted(by):
+        cs = by[t]
+        said = ", ".join("%s (%d)" % (c["said"], c["truth_rank"]) for c in cs)
+        st = ", ".join("%.4g (%s)" % (c["strength"], "%.4g [%.4g, %.4g]" % (c["fitted"], c["ci95"][0], c["ci95"][1])
+                                       if c.get("fitted") is not None else "-")
+                       for c in cs if c.get("strength") is not None)
+        print("| %s | %d | %s | %s |" % (t, len(cs), said, st))
+    conf = collections.Counter((c["truth"], c["said"]) for c in rows if c["truth"] != c["said"])
+    if conf:
+        print("\nWrong calls: " + "; ".join("%s -> %s (%d)" % (a, b_, n) for (a, b_), n in conf.most_common()))
+    w = [c["wall_s"] for c in rows]
+    if w:
+        print("\nWall time per diagnosis (fit, report, confirmation runs): median %.0f s, max %.0f s\n" %
+              (sorted(w)[len(w) // 2], max(w)))
