@@ -119,10 +119,23 @@ NoiseModel noise_model(const Groups& g, const std::vector<std::string>& names_in
   }
   if (dof < 2) throw InputError("the library has fewer than 3 seed-to-seed degrees of freedom: too few seeds to diagnose");
   s /= dof;
+  // Each run's largest share of a measurand's pooled sum of squares: a measurand that
+  // one run alone moves (a spectrum line that is zero but once) has no Gaussian noise
+  // to speak of, and held out it would have none at all.
+  std::vector<double> top_share(F0, 0.0);
+  for (std::size_t k = 0; k < g.runs.size(); ++k) {
+    if (g.runs[k].size() < 2) continue;
+    const Eigen::VectorXd m = group_mean(g, static_cast<int>(k), names_in);
+    for (const auto& r : g.runs[k])
+      for (int j = 0; j < F0; ++j) {
+        const double d = r.at(names_in[j]) - m[j];
+        if (s(j, j) > 0) top_share[j] = std::max(top_share[j], d * d / (s(j, j) * dof));
+      }
+  }
   std::vector<int> keep;
   for (int j = 0; j < F0; ++j) {
     // A measurand that no seed moves (a gyro that never clips) carries no information about noise.
-    if (s(j, j) > 1e-30) keep.push_back(j);
+    if (s(j, j) > 1e-30 && (dof < 6 || top_share[j] < 0.5)) keep.push_back(j);
     else nm.dropped.push_back(names_in[j]);
   }
   const int F = static_cast<int>(keep.size());
@@ -183,7 +196,9 @@ NoiseModel noise_model(const Groups& g, const std::vector<std::string>& names_in
       const int dof_wo = dof - 1;
       if (dof_wo < 2) continue;
       s_wo /= dof_wo;
-      Eigen::VectorXd sd = s_wo.diagonal().cwiseMax(1e-300).cwiseSqrt();
+      // Floored at a fifth of the full estimate: a measurand left nearly still by the
+      // held-out run's removal must not make its deviation look infinitely unlikely.
+      Eigen::VectorXd sd = s_wo.diagonal().cwiseSqrt().cwiseMax(0.2 * nm.sd);
       Eigen::MatrixXd rr = sd.asDiagonal().inverse() * s_wo * sd.asDiagonal().inverse();
       rr *= (1 - nm.shrinkage);
       rr.diagonal().setOnes();

@@ -28,7 +28,7 @@ struct NoiseModel {
   // measurands and 64 degrees of freedom, about 3). Every likelihood divides by it.
   double calibration = 1;
   int held_out = 0;
-  std::vector<std::string> dropped;  // constant in every run: carry no information
+  std::vector<std::string> dropped;  // constant in every run, or moved by one run alone (half its scatter)
 };
 
 // An effect's measurands as a quadratic in its axis x (0 = the null, 1 = the
