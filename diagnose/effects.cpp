@@ -32,6 +32,18 @@ double strength_at(const Effect& e, double x) {
   return e.log ? std::exp(t) : t;
 }
 
+std::string joined_names(const std::vector<std::string>& names) {
+  std::string l;
+  for (const auto& n : names) l += (l.empty() ? "" : "+") + n;
+  return l;
+}
+
+std::string joined_names(const std::vector<const Effect*>& effects) {
+  std::vector<std::string> names;
+  for (const Effect* e : effects) names.push_back(e->name);
+  return joined_names(names);
+}
+
 std::string strength_text(const Effect& e, double s) {
   char b[64];
   if (e.integer) std::snprintf(b, sizeof b, "%lld", static_cast<long long>(std::llround(s)));

@@ -32,6 +32,11 @@ struct EffectsFile {
 // Reads and checks the file; every problem is an InputError "FILE: key: what".
 EffectsFile load_effects(const std::string& path);
 
+// A combination's name: its effects joined by '+' ("" for none), as the reports and
+// the ranking spell it.
+std::string joined_names(const std::vector<std::string>& names);
+std::string joined_names(const std::vector<const Effect*>& effects);
+
 // The strength as the text that replaces {s}: integers without a decimal point.
 std::string strength_text(const Effect& e, double s);
 std::vector<std::string> effect_overrides(const Effect& e, double s);

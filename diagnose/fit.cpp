@@ -55,10 +55,7 @@ std::string key_of(const std::string& label, const std::vector<double>& s) {
 }  // namespace
 
 std::string ModelFit::label() const {
-  if (effects.empty()) return "none";
-  std::string l;
-  for (const Effect* e : effects) l += (l.empty() ? "" : "+") + e->name;
-  return l;
+  return effects.empty() ? "none" : joined_names(effects);
 }
 
 Eigen::VectorXd Response::at(double x) const { return coef.transpose() * phi(x, static_cast<int>(coef.rows())); }
@@ -76,9 +73,7 @@ Groups library_groups(const std::vector<LibraryRun>& runs, const EffectsFile& fx
     if (r.origin != "library") continue;
     const auto own = setting_seeds(fx, r.effects, r.strengths);
     if (std::find(own.begin(), own.end(), r.seed) == own.end()) continue;
-    std::string label;
-    for (const auto& e : r.effects) label += (label.empty() ? "" : "+") + e;
-    if (label.empty()) label = "base";
+    const std::string label = r.effects.empty() ? "base" : joined_names(r.effects);
     const std::string k = key_of(label, r.strengths);
     if (!at.count(k)) {
       at[k] = static_cast<int>(g.label.size());

@@ -24,10 +24,7 @@ std::string slurp(const std::string& path) {
 }  // namespace
 
 std::string Setting::label() const {
-  if (effects.empty()) return "base";
-  std::string l;
-  for (const Effect* e : effects) l += (l.empty() ? "" : "+") + e->name;
-  return l;
+  return effects.empty() ? "base" : joined_names(effects);
 }
 
 std::vector<std::string> Library::overrides(const Setting& s) const {
