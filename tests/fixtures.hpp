@@ -47,6 +47,7 @@ struct ModelSpec {
   double alpha = 1.0, omega0 = 0.01;
   double dt_fraction = 0.02;
   CollisionBackend backend = CollisionBackend::Analytic;
+  bool planar = false;
 };
 
 inline MillModel make_model(const ModelSpec& spec) {
@@ -58,6 +59,7 @@ inline MillModel make_model(const ModelSpec& spec) {
   m.pairs = {spec.pair};
   m.gravity = spec.gravity;
   m.backend = spec.backend;
+  m.planar = spec.planar;
   const double alpha = spec.alpha, omega0 = spec.omega0;
   m.law = std::make_shared<ContactLaw>(spec.law, [alpha, omega0](const std::string& key, double fallback) {
     if (key == "alpha") return alpha;

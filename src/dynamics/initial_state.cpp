@@ -29,7 +29,8 @@ std::vector<Vec3> sites(const MillModel& m, Extent e, double spacing_factor) {
   std::vector<Vec3> out;
   const double sxy = 2 * e.xy * spacing_factor, sz = 2 * e.z * spacing_factor;
   const double rmax = m.mill_radius - m.placement.clearance - e.xy * spacing_factor;
-  const int nz = std::max(1, static_cast<int>((m.mill_length - 2 * e.z * spacing_factor) / sz) + 1);
+  // Planar mode: one layer at mid-length, since bodies never leave their plane.
+  const int nz = m.planar ? 1 : std::max(1, static_cast<int>((m.mill_length - 2 * e.z * spacing_factor) / sz) + 1);
   const double z0 = 0.5 * (m.mill_length - (nz - 1) * sz);
   const int nxy = static_cast<int>(rmax / sxy) + 1;
   for (int iy = -nxy; iy <= nxy; ++iy)
@@ -248,7 +249,7 @@ MillState initial_state(const MillModel& m) {
     for (int i = 0; i < m.charge_count; ++i) {
       if (fixed[i]) continue;
       pos[i] = chosen[k++];
-      if (m.placement.random) pos[i] += jitter * Vec3(uni(rng), uni(rng), uni(rng));
+      if (m.placement.random) pos[i] += jitter * Vec3(uni(rng), uni(rng), m.planar ? 0.0 : uni(rng));
     }
   }
   MillState s = state_at(m, pos);
@@ -265,6 +266,17 @@ MillState initial_state(const MillModel& m) {
     if (!st.v.empty()) s.v[i] = st.v[k];
     if (!st.w.empty()) s.w[i] = st.w[k];
     if (!st.q.empty()) s.q[i] = (st.q[k] * Quat(m.bodies[i].R_bp)).normalized();
+  }
+  if (m.planar) {
+    // Only the in-plane motion survives the constraint; a cylinder must lie along z to roll in it.
+    for (std::size_t i = 0; i < n; ++i) {
+      s.v[i].z() = 0;
+      s.w[i] = Vec3(0, 0, s.w[i].z());
+      const Vec3 axis = s.q[i] * (m.bodies[i].R_bp.transpose() * Vec3::UnitY());
+      if (m.bodies[i].shape == Shape::Cylinder && std::abs(axis.z()) < 1 - 1e-9)
+        throw InputError((st.covers(static_cast<int>(i)) ? st.where(static_cast<int>(i) - st.first) : "body " + std::to_string(i)) +
+                         ": simulation.planar needs every cylinder's axis along z");
+    }
   }
   return s;
 }

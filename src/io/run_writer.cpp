@@ -113,6 +113,7 @@ struct RunWriter::Impl final : InstrumentSink {
     file.set_attr("/", "scene_path", m.scene_path.empty() ? std::string() : std::filesystem::absolute(m.scene_path).string());
     file.set_attr("/", "seed", static_cast<std::int64_t>(m.seed));
     file.set_attr("/", "threads", static_cast<std::int64_t>(m.threads));
+    file.set_attr("/", "planar", static_cast<std::int64_t>(m.planar ? 1 : 0));
     file.set_attr("/", "dt", m.dt);
     file.set_attr("/", "contact_time", m.contact_time);
     file.set_attr("/", "settle_time", m.settle_time);

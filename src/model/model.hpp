@@ -65,6 +65,9 @@ struct MillModel {
   OutputModel output;
   std::uint64_t seed = 1;
   int threads = 1;
+  // Planar (2D) mode: bodies stay in their x-y plane (z fixed) and turn about z only,
+  // the constraint a 2D DEM such as CORSim imposes (docs/equations.md, Planar mode).
+  bool planar = false;
   CollisionBackend backend = CollisionBackend::Analytic;
 
   std::string scene_path;          // where the scene came from ("" if built in code)

@@ -140,6 +140,9 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   m.threads = static_cast<int>(sim.integer("threads", 1));
   if (m.threads != 1) sim.fail("threads", "only 1 is supported in this version");
   m.gravity = sim.vec3("gravity", Vec3(0, -9.81, 0));
+  m.planar = sim.boolean("planar", false);
+  if (m.planar && m.gravity.z() != 0)
+    sim.fail("planar", "needs gravity in the x-y plane (simulation.gravity[2] = 0): z is held fixed");
   const std::string backend = sim.string("collision", "auto");
   if (backend != "auto" && backend != "bullet" && backend != "analytic")
     sim.fail("collision", "must be \"auto\", \"analytic\" or \"bullet\"");

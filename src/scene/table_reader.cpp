@@ -73,6 +73,20 @@ std::int64_t TableReader::integer(const std::string& key, std::optional<std::int
   return *v;
 }
 
+bool TableReader::boolean(const std::string& key, std::optional<bool> fallback) const {
+  ctx_->used.insert(path(key));
+  const toml::node* n = t_->get(key);
+  if (!n) {
+    if (!fallback) fail(key, "missing (true or false is required)");
+    t_->insert_or_assign(key, *fallback);
+    return *fallback;
+  }
+  // 1 and 0 too: the scene's older switches (gyro.saturate) are integers, and --set reads both.
+  if (auto b = n->value_exact<bool>()) return *b;
+  if (auto i = n->value_exact<std::int64_t>(); i && (*i == 0 || *i == 1)) return *i == 1;
+  fail(key, "must be true or false");
+}
+
 std::string TableReader::string(const std::string& key, std::optional<std::string> fallback) const {
   ctx_->used.insert(path(key));
   const toml::node* n = t_->get(key);

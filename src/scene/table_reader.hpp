@@ -37,6 +37,7 @@ class TableReader {
   double in_range(const std::string& key, double lo, double hi, std::optional<double> fallback = std::nullopt) const;
   std::int64_t integer(const std::string& key, std::optional<std::int64_t> fallback = std::nullopt) const;
   std::string string(const std::string& key, std::optional<std::string> fallback = std::nullopt) const;
+  bool boolean(const std::string& key, std::optional<bool> fallback = std::nullopt) const;  // true/false (or 1/0)
   Vec3 vec3(const std::string& key, std::optional<Vec3> fallback = std::nullopt) const;
   Mat3 mat3(const std::string& key) const;  // [[a,b,c],[d,e,f],[g,h,i]], no default
   std::vector<std::string> strings(const std::string& key) const;
