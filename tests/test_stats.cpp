@@ -325,6 +325,34 @@ TEST(StatsEntropy, StratifiedUniformCurveAndFit) {
   EXPECT_NE(f.note.find("extrapolated"), std::string::npos);
 }
 
+TEST(StatsEntropy, DifferentialEntropyOfKnownDistributions) {
+  // h = ln(b - a) for U(a, b), 1/2 ln(2 pi e s^2) for N(m, s^2), 1 - ln(lambda) for Exp(lambda):
+  // in the units of x, so a sample in J/kg gives nats relative to 1 J/kg.
+  std::mt19937_64 g(2026);
+  const std::size_t n = 200000;
+  std::normal_distribution<double> normal(3.0, 0.4);
+  std::exponential_distribution<double> expo(2.5);
+  std::vector<double> u(n), z(n), e(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    u[i] = 2 + 5 * uniform01(g);
+    z[i] = normal(g);
+    e[i] = expo(g);
+  }
+  EXPECT_NEAR(differential_entropy(u).h, std::log(5.0), 0.01);
+  EXPECT_NEAR(differential_entropy(z).h, 0.5 * std::log(2 * M_PI * M_E * 0.16), 0.01);
+  EXPECT_NEAR(differential_entropy(e).h, 1 - std::log(2.5), 0.01);
+  // A given bin width gives the same answer while it resolves the density.
+  EXPECT_NEAR(differential_entropy(z, 0.02).h, 0.5 * std::log(2 * M_PI * M_E * 0.16), 0.01);
+  // Scaling x by a shifts h by ln a.
+  std::vector<double> z10 = z;
+  for (double& v : z10) v *= 10;
+  EXPECT_NEAR(differential_entropy(z10).h - differential_entropy(z).h, std::log(10.0), 0.005);
+  // The thesis's discrete S_N for comparison: it grows with N without bound; h does not.
+  EXPECT_GT(histogram_entropy(z, 400) - histogram_entropy(z, 100), 1.3);
+  EXPECT_THROW(differential_entropy({1.0}), std::invalid_argument);
+  EXPECT_THROW(differential_entropy({2.0, 2.0, 2.0}), std::invalid_argument);
+}
+
 TEST(StatsEntropy, QuadraticFitRecoversCoefficients) {
   std::vector<double> t, y;
   for (int i = 1; i <= 400; i += 7) {

@@ -5,19 +5,18 @@
 #include <limits>
 
 #include "core/error.hpp"
-#include "io/h5file.hpp"
 
 namespace millsim::measure {
 
 ChargeMotion charge_motion(const std::string& run, double from, int bins) {
-  io::H5Reader f(run);
-  if (!f.has("/bodies/position") || !f.has("/bodies/velocity"))
-    throw InputError(run + ": the run has no per-body series (written with output.charge = \"none\"); charge motion needs them");
-  // /bodies/time is the per-body series' own clock (output.charge_rate); older runs share /time.
-  const std::vector<double> t = f.read(f.has("/bodies/time") ? "/bodies/time" : "/time");
-  const std::vector<double> x = f.read("/bodies/position"), v = f.read("/bodies/velocity");
-  const std::vector<double> radius = f.read("/bodies/radius"), instrumented = f.read("/bodies/instrumented");
-  const double R = f.read("/mill/radius")[0];
+  return charge_motion(read_charge_series(run), from, bins);
+}
+
+ChargeMotion charge_motion(const ChargeSeries& cs, double from, int bins) {
+  const std::vector<double>& t = cs.t;
+  const std::vector<double>&x = cs.x, &v = cs.v;
+  const std::vector<double>&radius = cs.radius, &instrumented = cs.instrumented;
+  const double R = cs.mill_radius;
   const std::size_t n = radius.size();
   ChargeMotion c;
   plots::Grid g;
@@ -36,7 +35,7 @@ ChargeMotion charge_motion(const std::string& run, double from, int bins) {
       d_body += 2 * radius[i];
       ++charge;
     }
-  if (charge == 0) throw InputError(run + ": no charge bodies");
+  if (charge == 0) throw InputError(cs.source + ": no charge bodies");
   d_body /= charge;
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (t[k] < from) continue;
@@ -58,7 +57,7 @@ ChargeMotion charge_motion(const std::string& run, double from, int bins) {
       }
     }
   }
-  if (c.samples == 0) throw InputError(run + ": no samples after t = " + std::to_string(from) + " s");
+  if (c.samples == 0) throw InputError(cs.source + ": no samples after t = " + std::to_string(from) + " s");
   const double nan = std::numeric_limits<double>::quiet_NaN();
   c.mean_speed = c.occupancy = g;
   std::vector<double> occupied;
@@ -98,12 +97,25 @@ ChargeMotion charge_motion(const std::string& run, double from, int bins) {
   return c;
 }
 
+namespace {
+
+nlohmann::json grid_values(const plots::Grid& g) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double v : g.v) a.push_back(std::isfinite(v) ? nlohmann::json(std::round(v * 1e4) / 1e4) : nlohmann::json());
+  return a;
+}
+
+}  // namespace
+
 nlohmann::json to_json(const ChargeMotion& c) {
   return {{"angles", "degrees from the lowest point of the shell, positive on the lifted (+x) side"},
           {"toe_deg", c.toe_deg},
           {"shoulder_deg", c.shoulder_deg},
           {"centre_of_circulation_m", {c.coc_x, c.coc_y}},
-          {"samples", c.samples}};
+          {"samples", c.samples},
+          // The time-averaged profile (thesis Figs. 4-7 to 4-9 for the whole charge), for figures
+          // across runs: mean charge bodies per bin, rows from y = -R up, null where never visited.
+          {"occupancy", {{"bins", c.occupancy.nx}, {"extent_m", {c.occupancy.x0, c.occupancy.x1}}, {"mean_bodies", grid_values(c.occupancy)}}}};
 }
 
 }  // namespace millsim::measure

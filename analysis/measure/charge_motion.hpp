@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "measure/charge_series.hpp"
 #include "plots/gnuplot.hpp"
 
 namespace millsim::measure {
@@ -25,6 +26,7 @@ struct ChargeMotion {
 // The centre of circulation is the well-occupied bin (above half the median
 // occupancy) whose mean velocity is smallest: the eye the charge turns around.
 ChargeMotion charge_motion(const std::string& run, double from, int bins = 30);
+ChargeMotion charge_motion(const ChargeSeries& c, double from, int bins = 30);
 
 nlohmann::json to_json(const ChargeMotion& c);
 

@@ -8,6 +8,8 @@
 #include "core/error.hpp"
 #include "io/h5file.hpp"
 #include "lab/lab_import.hpp"
+#include "measure/centrifuging.hpp"
+#include "measure/charge_energy.hpp"
 #include "measure/charge_motion.hpp"
 #include "measure/drive_torque.hpp"
 #include "measure/gyro_clip.hpp"
@@ -151,7 +153,19 @@ MeasureSet load_measure_set(const std::string& spec, const LoadOptions& opt) {
   }
   if (is_run) {
     try {
-      set.summary["charge_motion"] = to_json(charge_motion(file, mo.from));
+      // The whole charge: read once, shared by its three sections.
+      const ChargeSeries cs = read_charge_series(file);
+      set.summary["charge_motion"] = to_json(charge_motion(cs, mo.from));
+      try {
+        set.summary["charge_energy"] = to_json(charge_energy(cs, mo.from, mo.to));
+      } catch (const InputError& e) {
+        set.summary["charge_energy"] = {{"error", e.what()}};
+      }
+      try {
+        set.summary["centrifuging"] = to_json(centrifuging(cs, mo.from, mo.to));
+      } catch (const InputError& e) {
+        set.summary["centrifuging"] = {{"error", e.what()}};
+      }
     } catch (const InputError& e) {
       set.summary["charge_motion"] = {{"error", e.what()}};
     }

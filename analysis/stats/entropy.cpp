@@ -120,4 +120,39 @@ std::array<double, 3> quadratic_fit(const std::vector<double>& t, const std::vec
   return {c0, c1, c2};
 }
 
+DifferentialEntropy differential_entropy(const std::vector<double>& x, double width) {
+  if (x.size() < 2) throw std::invalid_argument("stats::differential_entropy: fewer than 2 values");
+  const Range r = sample_range(x);
+  if (!(r.hi > r.lo)) throw std::invalid_argument("stats::differential_entropy: the sample has no spread");
+  const double n = static_cast<double>(x.size());
+  if (!(width > 0)) {
+    std::vector<double> s = x;
+    const auto at = [&](double p) {
+      const std::size_t k = static_cast<std::size_t>(p * (n - 1));
+      std::nth_element(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(k), s.end());
+      return s[k];
+    };
+    const double iqr = at(0.75) - at(0.25);
+    // A sample with most of its mass on one value (a charge at rest) has no IQR: fall back to the range.
+    width = iqr > 0 ? 2 * iqr * std::cbrt(1 / n) : (r.hi - r.lo) / std::max(1.0, std::ceil(std::cbrt(n)));
+  }
+  DifferentialEntropy d;
+  d.width = width;
+  const double span = (r.hi - r.lo) / width;
+  if (span > 1e8) throw std::invalid_argument("stats::differential_entropy: bin width too small for the sample's range");
+  d.bins = static_cast<std::size_t>(span) + 1;
+  std::vector<std::size_t> count(d.bins, 0);
+  for (double v : x) ++count[std::min(d.bins - 1, static_cast<std::size_t>((v - r.lo) / width))];
+  double h = 0;
+  std::size_t occupied = 0;
+  for (std::size_t c : count)
+    if (c > 0) {
+      const double p = static_cast<double>(c) / n;
+      h -= p * std::log(p / width);
+      ++occupied;
+    }
+  d.h = h + (static_cast<double>(occupied) - 1) / (2 * n);
+  return d;
+}
+
 }  // namespace millsim::stats

@@ -50,6 +50,20 @@ struct EntropyFit {
 EntropyFit entropy_vs_bins(const std::vector<double>& x, const std::vector<std::size_t>& bins);
 EntropyFit entropy_vs_bins(const std::vector<double>& x, const std::vector<std::size_t>& bins, double lo, double hi);
 
+// The differential entropy h = -integral p ln p (nats, in the units of x) from a histogram:
+// -sum P_i ln(P_i / width) over equal bins of `width` from the sample's minimum, plus the
+// Miller-Madow term (K - 1) / (2n), K the occupied bins, which removes the plug-in estimate's
+// first-order bias. width <= 0 takes Freedman-Diaconis' 2 IQR n^(-1/3). Unlike the thesis's
+// S_N maximum this converges as n grows, and two samples compare whatever their sizes
+// (both in the same units). Throws std::invalid_argument for fewer than 2 or non-finite
+// values, or a sample with no spread.
+struct DifferentialEntropy {
+  double h = 0;          // nats
+  double width = 0;      // the bin width used
+  std::size_t bins = 0;  // bins from min to max
+};
+DifferentialEntropy differential_entropy(const std::vector<double>& x, double width = 0);
+
 // Least-squares y = c0 + c1 t + c2 t^2 (at least 3 distinct t).
 std::array<double, 3> quadratic_fit(const std::vector<double>& t, const std::vector<double>& y);
 

@@ -673,6 +673,11 @@ std::string H5Reader::attr_string(const std::string& object_path, const std::str
   }).front();
 }
 
+bool H5Reader::has_attr(const std::string& object_path, const std::string& name) const {
+  if (!has(object_path) && object_path != "/") return false;
+  return H5Aexists_by_name(impl_->file.get(), object_path.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+}
+
 double H5Reader::attr_double(const std::string& object_path, const std::string& name) const {
   double value = 0.0;
   impl_->read_scalar_attr(object_path, name, H5T_NATIVE_DOUBLE, /*allow_float=*/true, &value);

@@ -127,6 +127,8 @@ class H5Reader {
   std::vector<std::string> read_strings(const std::string& path) const;
 
   std::string attr_string(const std::string& object_path, const std::string& name) const;
+  // True if the object exists and carries the attribute (older runs lack newer ones).
+  bool has_attr(const std::string& object_path, const std::string& name) const;
   double attr_double(const std::string& object_path, const std::string& name) const;  // int or float
   std::int64_t attr_int(const std::string& object_path, const std::string& name) const;  // int only
 
