@@ -67,16 +67,23 @@ add_library(millsim_diagnose OBJECT ${MILLSIM_DIAGNOSE_SOURCES} ${CMAKE_SOURCE_D
 target_compile_definitions(millsim_diagnose PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 target_link_libraries(millsim_diagnose PUBLIC millsim_sweep PRIVATE PkgConfig::TOMLPP)
 
+# Configuration comparisons (docs/2d-vs-3d.md): one speed sweep per configuration through
+# the sweep engine, then the curves, transition speeds and figures.
+file(GLOB MILLSIM_CONFIGS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/configs/*.cpp)
+add_library(millsim_configs OBJECT ${MILLSIM_CONFIGS_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/empty.cpp)
+target_compile_definitions(millsim_configs PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+target_link_libraries(millsim_configs PUBLIC millsim_sweep PRIVATE PkgConfig::TOMLPP)
+
 file(GLOB MILLSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)
 add_executable(millsim ${MILLSIM_APP_SOURCES})
-target_link_libraries(millsim PRIVATE millsim_diagnose millsim_sweep millsim_render millsim_analysis millsim_core PkgConfig::TOMLPP)
+target_link_libraries(millsim PRIVATE millsim_configs millsim_diagnose millsim_sweep millsim_render millsim_analysis millsim_core PkgConfig::TOMLPP)
 
 enable_testing()
 find_package(GTest REQUIRED)
 file(GLOB MILLSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(millsim_tests ${MILLSIM_TEST_SOURCES})
 target_include_directories(millsim_tests PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(millsim_tests PRIVATE millsim_diagnose millsim_sweep millsim_render millsim_analysis millsim_core GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES} PkgConfig::TOMLPP)
+target_link_libraries(millsim_tests PRIVATE millsim_configs millsim_diagnose millsim_sweep millsim_render millsim_analysis millsim_core GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES} PkgConfig::TOMLPP)
 target_compile_definitions(millsim_tests PRIVATE MILLSIM_BINARY="$<TARGET_FILE:millsim>")
 add_dependencies(millsim_tests millsim)
 include(GoogleTest)

@@ -17,5 +17,6 @@ void add_sweep_command(CLI::App& app);
 void add_sweep_report_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_diagnose_command(CLI::App& app);
+void add_compare_configs_command(CLI::App& app);
 void add_diagnose_blind_command(CLI::App& app);
 }  // namespace millsim::apps

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   millsim::apps::add_sweep_report_command(app);
   millsim::apps::add_calibrate_command(app);
   millsim::apps::add_diagnose_command(app);
+  millsim::apps::add_compare_configs_command(app);
   millsim::apps::add_diagnose_blind_command(app);
   try {
     app.parse(argc, argv);

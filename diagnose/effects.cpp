@@ -102,13 +102,7 @@ EffectsFile load_effects(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   toml::table root;
-  try {
-    root = toml::parse(text.str(), path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream o;
-    o << path << ":" << e.source().begin.line << ": " << e.description();
-    throw InputError(o.str());
-  }
+  parse_toml(text.str(), path, root);
   SceneContext ctx;
   ctx.source = path;
   TableReader top(&root, "", &ctx);

@@ -137,13 +137,7 @@ void check_point(const SweepPlan& plan, const Point& p, const std::string& what)
 
 SweepPlan load_plan_text(const std::string& text, const std::string& source, const std::string& base_dir) {
   toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream o;
-    o << source << ":" << e.source().begin.line << ": " << e.description();
-    throw InputError(o.str());
-  }
+  parse_toml(text, source, root);
   SceneContext ctx;
   ctx.source = source;
   TableReader top(&root, "", &ctx);

@@ -19,6 +19,32 @@
 #include "measure/track_zones.hpp"
 
 namespace millsim::measure {
+
+namespace {
+
+// A run's configuration from its file: the measured body's shape and size, the charge,
+// the mill's length and whether the run was planar.
+nlohmann::json run_configuration(const io::H5Reader& f, const std::string& body) {
+  nlohmann::json c;
+  const std::vector<std::string> names = f.read_strings("/bodies/name"), shapes = f.read_strings("/bodies/shape");
+  const std::vector<double> radius = f.read("/bodies/radius"), length = f.read("/bodies/length"),
+                            instrumented = f.read("/bodies/instrumented");
+  int charge = 0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    charge += instrumented[i] == 0;
+    if (names[i] == body) {
+      c["body_shape"] = shapes[i];
+      c["body_diameter_m"] = 2 * radius[i];
+      if (shapes[i] == "cylinder") c["body_length_m"] = length[i];
+    }
+  }
+  c["charge_bodies"] = charge;
+  c["mill_length_m"] = f.read("/mill/length")[0];
+  c["planar"] = f.has_attr("/", "planar") && f.attr_int("/", "planar") != 0;
+  return c;
+}
+
+}  // namespace
 namespace fs = std::filesystem;
 
 namespace {
@@ -92,9 +118,16 @@ MeasureSet load_measure_set(const std::string& spec, const LoadOptions& opt) {
     omega = f.attr_double("/mill", "omega_steady");
     meta["kind"] = "run";
     meta["seed"] = f.attr_int("/", "seed");
+    meta["configuration"] = run_configuration(f, set.series->body);
   }
   meta["source"] = file;
   meta["body"] = set.series->body;
+  meta["body_mass_kg"] = set.series->mass;
+  // What `compare` checks before it sets two sides against each other.
+  nlohmann::json& cfg = meta["configuration"];
+  cfg["mill_radius_m"] = set.series->mill_radius;
+  cfg["speed_percent_critical"] = set.series->mill_speed_percent;
+  cfg["lifters"] = set.series->lifters;
   // The window the samples span, not the one asked for: a lab record that starts at
   // t = 3 s has 3 s less data than "from 0" says, and the diagnosis scales noise by it.
   const auto& tt = set.series->track.t;

@@ -39,6 +39,8 @@ void run(const Scratch& sc, const std::string& script, const std::string& png, c
                     << quote(tmp.string()) << "\n" << script;
   const std::string cmd = "gnuplot " + quote(sp.string()) + " 2> " + quote((sc.dir / "err").string());
   if (std::system(cmd.c_str()) != 0) {
+    std::error_code ec;
+    fs::remove(tmp, ec);  // no half-drawn figure left beside the real ones
     std::ifstream e(sc.dir / "err");
     std::string line;
     std::getline(e, line);
@@ -228,6 +230,157 @@ void matrix_plot(const std::string& png, const std::string& title, const std::st
   script += "plot " + quote(data.string()) + " using 1:2:3 with image, " + quote(data.string()) +
             " using 1:2:($3 > 0 ? sprintf('%g', $3) : '') with labels font ',9'\n";
   run(sc, script, png, std::to_string(side) + "," + std::to_string(side));
+}
+
+namespace {
+
+const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf"};
+
+std::string vlines_script(const std::vector<VLine>& lines, bool labels) {
+  std::string s;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string x = std::to_string(lines[i].x);
+    s += "set arrow " + std::to_string(100 + i) + " from first " + x + ", graph 0 to first " + x +
+         ", graph 1 nohead dt 3 lw 1 lc rgb '#606060' back\n";
+    if (labels)
+      s += "set label " + std::to_string(100 + i) + " " + quote(lines[i].label) + " at first " + x +
+           ", graph 1.02 center font ',9' noenhanced\n";
+  }
+  return s;
+}
+
+void write_grid(const fs::path& data, const Grid& g) {
+  std::ofstream d(data);
+  const double dx = (g.x1 - g.x0) / g.nx, dy = (g.y1 - g.y0) / g.ny;
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      const double v = g.v[static_cast<std::size_t>(j) * g.nx + i];
+      d << g.x0 + (i + 0.5) * dx << " " << g.y0 + (j + 0.5) * dy << " ";
+      if (std::isnan(v)) d << "NaN\n";
+      else d << v << "\n";
+    }
+    d << "\n";
+  }
+}
+
+}  // namespace
+
+void error_panels(const std::string& png, const std::string& title, const std::string& xlabel,
+                  const std::vector<Panel>& panels, const std::vector<VLine>& lines) {
+  Scratch sc;
+  const std::size_t n = panels.size();
+  std::string script = "set multiplot layout " + std::to_string(n) + ",1 title " + quote(title) + " noenhanced\n" +
+                       "set grid\nset lmargin 12\nset rmargin 4\nset offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05\n";
+  for (std::size_t p = 0; p < n; ++p) {
+    script += "unset label\nunset arrow\n" + vlines_script(lines, p == 0);
+    script += "set ylabel " + quote(panels[p].ylabel) + " noenhanced\n";
+    script += p + 1 == n ? "set xlabel " + quote(xlabel) + " noenhanced\nset key outside bottom center horizontal\n"
+                         : "unset xlabel\nset key off\n";
+    std::string terms;
+    int with_data = 0;
+    for (std::size_t k = 0; k < panels[p].series.size(); ++k) {
+      const ErrorPoints& e = panels[p].series[k];
+      const fs::path data = sc.dir / ("p" + std::to_string(p) + "_" + std::to_string(k) + ".dat");
+      std::ofstream d(data);
+      d.precision(10);
+      int points = 0;
+      for (std::size_t i = 0; i < e.x.size(); ++i)
+        if (std::isfinite(e.y[i])) {
+          d << e.x[i] << " " << e.y[i] << " " << e.lo[i] << " " << e.hi[i] << "\n";
+          ++points;
+        }
+      // A series without points keeps its colour and its key entry.
+      const std::string style = "lc rgb '" + std::string(kColours[k % 7]) + "' title " + quote(e.title) + " noenhanced";
+      with_data += points > 0;
+      terms += (terms.empty() ? "" : ", ") +
+               (points ? quote(data.string()) + " using 1:2:3:4 with yerrorlines pt 7 ps 0.6 lw 1.5 " + style
+                       : "keyentry with yerrorlines pt 7 ps 0.6 lw 1.5 " + style);
+    }
+    if (with_data) {
+      script += "set xrange [*:*]\nset yrange [*:*]\nplot " + terms + "\n";
+    } else {
+      // Nothing run yet: an empty frame over the reference lines.
+      double x0 = 0, x1 = 1;
+      if (!lines.empty()) {
+        x0 = x1 = lines[0].x;
+        for (const VLine& l : lines) x0 = std::min(x0, l.x), x1 = std::max(x1, l.x);
+        x0 -= 10, x1 += 10;
+      }
+      script += "set xrange [" + std::to_string(x0) + ":" + std::to_string(x1) + "]\nset yrange [0:1]\nplot 1/0 notitle\n";
+    }
+  }
+  script += "unset multiplot\n";
+  run(sc, script, png, "1000," + std::to_string(120 + 260 * n));
+}
+
+void interval_chart(const std::string& png, const std::string& title, const std::string& xlabel,
+                    const std::vector<std::string>& rows, const std::vector<CategorySeries>& series,
+                    const std::vector<VLine>& lines) {
+  Scratch sc;
+  const std::size_t n = rows.size();
+  std::string script = "set title " + quote(title) + " noenhanced offset 0,1\nset xlabel " + quote(xlabel) +
+                       " noenhanced\nset grid xtics\nset key outside bottom center horizontal\nset lmargin 30\n" +
+                       "set yrange [-0.7:" + std::to_string(static_cast<double>(n) - 0.3) + "] reverse\nset ytics (";
+  for (std::size_t i = 0; i < n; ++i) script += (i ? ", " : "") + quote(rows[i]) + " " + std::to_string(i);
+  script += ") noenhanced\n" + vlines_script(lines, true);
+  // The range holds the reference lines and every interval, so an empty chart still draws.
+  double x0 = INFINITY, x1 = -INFINITY;
+  for (const VLine& l : lines) x0 = std::min(x0, l.x), x1 = std::max(x1, l.x);
+  for (const auto& e : series)
+    for (std::size_t i = 0; i < e.y.size(); ++i)
+      if (std::isfinite(e.y[i])) x0 = std::min(x0, e.lo[i]), x1 = std::max(x1, e.hi[i]);
+  if (std::isfinite(x0) && x1 > x0)
+    script += "set xrange [" + std::to_string(x0 - 0.08 * (x1 - x0)) + ":" + std::to_string(x1 + 0.08 * (x1 - x0)) + "]\n";
+  script += "plot ";
+  const double step = series.size() > 1 ? 0.5 / static_cast<double>(series.size() - 1) : 0;
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const fs::path data = sc.dir / ("r" + std::to_string(k) + ".dat");
+    std::ofstream d(data);
+    d.precision(10);
+    const CategorySeries& e = series[k];
+    const double off = series.size() > 1 ? -0.25 + step * static_cast<double>(k) : 0;
+    int points = 0;
+    for (std::size_t i = 0; i < e.y.size() && i < n; ++i)
+      if (std::isfinite(e.y[i])) {
+        d << e.y[i] << " " << static_cast<double>(i) + off << " " << e.lo[i] << " " << e.hi[i] << "\n";
+        ++points;
+      }
+    const std::string style = "pt 7 ps 1 lc rgb '" + std::string(kColours[k % 7]) + "' title " + quote(e.title) + " noenhanced";
+    if (points) script += std::string(script.back() == ' ' ? "" : ", ") + quote(data.string()) + " using 1:2:3:4 with xerrorbars " + style;
+  }
+  if (script.back() == ' ') script += "1/0 notitle";  // no series has a point yet
+  script += "\n";
+  run(sc, script, png, "1000," + std::to_string(200 + 70 * n));
+}
+
+void heat_map_table(const std::string& png, const std::string& title, const std::string& cblabel,
+                    const std::vector<std::string>& rows, const std::vector<std::string>& cols,
+                    const std::vector<std::vector<Grid>>& grids, double circle_radius) {
+  Scratch sc;
+  const std::size_t nr = rows.size(), nc = cols.size();
+  std::string script = "set multiplot layout " + std::to_string(nr) + "," + std::to_string(nc) + " title " + quote(title) +
+                       " noenhanced\nset size ratio -1\nunset xtics\nunset ytics\nunset colorbox\nset cbrange [0:1]\n" +
+                       "set palette defined (0 '#ffffff', 0.02 '#d0e0f8', 0.3 '#2050c0', 0.6 '#30b0a0', 0.85 '#f0e040', 1 '#ff4010')\n" +
+                       "set lmargin 1\nset rmargin 1\nset tmargin 2\nset bmargin 1\n";
+  (void)cblabel;
+  for (std::size_t r = 0; r < nr; ++r)
+    for (std::size_t c = 0; c < nc; ++c) {
+      const Grid& g = grids[r][c];
+      script += "set title " + quote(rows[r] + ", " + cols[c]) + " noenhanced font ',9'\n";
+      script += "set xrange [" + std::to_string(g.x0) + ":" + std::to_string(g.x1) + "]\nset yrange [" +
+                std::to_string(g.y0) + ":" + std::to_string(g.y1) + "]\n";
+      if (circle_radius > 0)
+        script += "set object 1 circle at 0,0 size " + std::to_string(circle_radius) + " fs empty border lc rgb 'black' front\n";
+      if (g.v.empty()) {
+        script += "plot NaN notitle\n";
+        continue;
+      }
+      const fs::path data = sc.dir / ("g" + std::to_string(r) + "_" + std::to_string(c) + ".dat");
+      write_grid(data, g);
+      script += "plot " + quote(data.string()) + " using 1:2:3 with image notitle\n";
+    }
+  script += "unset multiplot\n";
+  run(sc, script, png, std::to_string(40 + 230 * nc) + "," + std::to_string(60 + 240 * nr));
 }
 
 }  // namespace millsim::plots

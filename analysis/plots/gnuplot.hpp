@@ -55,6 +55,25 @@ void matrix_plot(const std::string& png, const std::string& title, const std::st
                  const std::vector<std::string>& rows, const std::vector<std::string>& cols,
                  const std::vector<std::vector<double>>& v);
 
+// Stacked panels sharing one x axis (curves against mill speed), each series points
+// with 95 % intervals joined by lines, and labelled vertical reference lines.
+struct Panel {
+  std::string ylabel;
+  std::vector<ErrorPoints> series;
+};
+struct VLine {
+  double x;
+  std::string label;
+};
+void error_panels(const std::string& png, const std::string& title, const std::string& xlabel,
+                  const std::vector<Panel>& panels, const std::vector<VLine>& lines = {});
+
+// One row per named item (a configuration), several series of values with horizontal
+// 95 % intervals in each row, and labelled vertical reference lines.
+void interval_chart(const std::string& png, const std::string& title, const std::string& xlabel,
+                    const std::vector<std::string>& rows, const std::vector<CategorySeries>& series,
+                    const std::vector<VLine>& lines = {});
+
 struct Grid {
   int nx = 0, ny = 0;
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
@@ -63,5 +82,11 @@ struct Grid {
 
 void heat_map(const std::string& png, const std::string& title, const std::string& cblabel, const Grid& g,
               double circle_radius = 0);
+
+// Heat maps in a table: grids[r][c] under row label r and column label c, one colour
+// scale for all (the caller normalises), a circle of circle_radius on each.
+void heat_map_table(const std::string& png, const std::string& title, const std::string& cblabel,
+                    const std::vector<std::string>& rows, const std::vector<std::string>& cols,
+                    const std::vector<std::vector<Grid>>& grids, double circle_radius = 0);
 
 }  // namespace millsim::plots

@@ -252,11 +252,17 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
       count = static_cast<int>(c);
     } else {
       const double J = charge.in_range("fill_fraction", 0.0, 0.6, 0.3);
-      const double packing = charge.in_range("packing", 0.1, 0.74, 0.6);
       if (!(m.mill_radius > 0 && m.mill_length > 0)) charge.fail("fill_fraction", "needs mill.radius and mill.length");
-      const double vbody = b.shape == Shape::Sphere ? 4.0 / 3.0 * M_PI * std::pow(b.radius, 3)
-                                                    : M_PI * b.radius * b.radius * b.length;
-      count = static_cast<int>(std::lround(J * M_PI * m.mill_radius * m.mill_radius * m.mill_length * packing / vbody));
+      if (m.planar) {
+        // One layer: the fill is of the cross-section's area, packed as disks (hexagonal: 0.907).
+        const double packing = charge.in_range("packing", 0.1, 0.9069, 0.82);
+        count = static_cast<int>(std::lround(J * m.mill_radius * m.mill_radius * packing / (b.radius * b.radius)));
+      } else {
+        const double packing = charge.in_range("packing", 0.1, 0.74, 0.6);
+        const double vbody = b.shape == Shape::Sphere ? 4.0 / 3.0 * M_PI * std::pow(b.radius, 3)
+                                                      : M_PI * b.radius * b.radius * b.length;
+        count = static_cast<int>(std::lround(J * M_PI * m.mill_radius * m.mill_radius * m.mill_length * packing / vbody));
+      }
     }
     const std::string placement = charge.string("placement", "lattice");
     if (placement != "lattice" && placement != "random") charge.fail("placement", "must be \"lattice\" or \"random\"");

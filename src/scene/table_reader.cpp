@@ -308,6 +308,16 @@ void walk(const toml::table& t, const std::string& prefix, const SceneContext& c
 
 }  // namespace
 
+void parse_toml(const std::string& text, const std::string& source, toml::table& out) {
+  try {
+    out = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream o;
+    o << source << ":" << e.source().begin.line << ": " << e.description();
+    throw InputError(o.str());
+  }
+}
+
 void reject_unknown_keys(const toml::table& root, const SceneContext& ctx) { walk(root, "", ctx); }
 
 }  // namespace millsim

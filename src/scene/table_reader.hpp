@@ -61,6 +61,9 @@ class TableReader {
 // "interactions.0.kn=2e4"); the value is read as TOML, or as a string if it is not.
 void apply_override(toml::table& root, const std::string& assignment, SceneContext& ctx);
 
+// Parses TOML text into `out`; a syntax error becomes InputError "SOURCE:LINE: what".
+void parse_toml(const std::string& text, const std::string& source, toml::table& out);
+
 // Reports the first key of the table that was never read.
 void reject_unknown_keys(const toml::table& root, const SceneContext& ctx);
 
