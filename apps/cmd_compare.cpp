@@ -12,6 +12,7 @@
 #include "output_path.hpp"
 #include "core/error.hpp"
 #include "measure/compare.hpp"
+#include "measure/configuration_check.hpp"
 #include "measure/json_file.hpp"
 #include "measure/measure_set.hpp"
 #include "plots/gnuplot.hpp"
@@ -37,8 +38,15 @@ int compare_main(CompareArgs& a) {
   std::vector<measure::MeasureSet> sets;
   for (const auto& in : a.inputs) sets.push_back(measure::load_measure_set(in, a.opt));
   nlohmann::json result;
+  // Said before any number: a comparison across configurations is rarely what was meant.
+  std::vector<std::vector<std::string>> mismatch(sets.size());
+  for (std::size_t r = 1; r < sets.size(); ++r) {
+    mismatch[r] = measure::configuration_mismatches(sets[0].summary, sets[r].summary, sets[0].label, sets[r].label);
+    for (const auto& m : mismatch[r]) std::fprintf(stderr, "warning: compare: %s\n", m.c_str());
+  }
   if (sets.size() == 2) {
     result = compare_pair(sets[0], sets[1]);
+    result["configuration_warnings"] = mismatch[1];
     std::printf("%-18s %12s %-22s %12s %-22s %8s %8s\n", "moment", "A", "95% A", "B", "95% B", "overlap", "z");
     for (const auto& mq : kMoments) {
       const std::string key = std::string(mq[0]) + "." + mq[1];
@@ -67,7 +75,7 @@ int compare_main(CompareArgs& a) {
       const nlohmann::json c = compare_pair(sets[0], sets[r]);
       const int k = measure::consecutive_overlaps(c);
       for (int j = 1; j <= k; ++j) ++valid[j];
-      runs.push_back({{"input", sets[r].label}, {"consecutive_overlaps", k}, {"comparison", c}});
+      runs.push_back({{"input", sets[r].label}, {"consecutive_overlaps", k}, {"comparison", c}, {"configuration_warnings", mismatch[r]}});
     }
     int order = 0;
     for (int j = 1; j <= 8; ++j)

@@ -143,6 +143,12 @@ nlohmann::json write_report(const ComparePlan& plan, const std::map<std::string,
     cj["scene"] = c.scene;
     cj["set"] = c.sets;
     cj["runs"] = runs.count(c.name) ? runs.at(c.name).size() : 0;
+    // As the runs record it (the slowest speed's first seed; speed itself varies).
+    if (runs.count(c.name) && !runs.at(c.name).empty()) {
+      nlohmann::json cfg = runs.at(c.name).front().configuration;
+      cfg.erase("speed_percent_critical");
+      cj["configuration"] = cfg;
+    }
     for (std::size_t k = 0; k < readings().size(); ++k) {
       const Reading& r = readings()[k];
       Transition t;

@@ -53,6 +53,7 @@ std::vector<RunValues> collect(const Config& c, const sweep::Catalogue& cat) {
     }
     const nlohmann::json::json_pointer occ("/charge_motion/occupancy");
     if (m.contains(occ)) v.occupancy = m[occ];
+    if (m.contains("configuration")) v.configuration = m["configuration"];
     out.push_back(std::move(v));
   }
   return out;

@@ -20,6 +20,7 @@ struct RunValues {
   std::int64_t seed = 0;
   std::map<std::string, double> v;  // the quantities below; NaN where the run lacks one
   nlohmann::json occupancy;         // charge_motion's grid (null if absent)
+  nlohmann::json configuration;     // the measure JSON's: body, charge, mill, planar
 };
 
 // The quantities, in report order: {key, JSON pointer in the measure JSON, unit, meaning}.

@@ -51,7 +51,6 @@ namespace {
 
 // Intervals from a window of a few revolutions describe the window, not the mill:
 // say so on stderr, with the numbers (docs/measurands.md, How long a run must be).
-constexpr double kMinRevolutions = 20, kMinSamples = 1000;
 
 void warn_short_window(const std::string& file, nlohmann::json& meta, double omega, std::size_t samples) {
   const double a = meta["window_s"][0].get<double>(), b = meta["window_s"][1].get<double>();

@@ -13,6 +13,9 @@
 
 namespace millsim::measure {
 
+// A window shorter than this is warned about: its intervals describe the window, not the mill.
+constexpr double kMinRevolutions = 20, kMinSamples = 1000;
+
 struct MeasureSet {
   std::string label;
   nlohmann::json summary;                               // the shape of `millsim measure --json`
