@@ -51,7 +51,7 @@ int coordinate(const sweep::World& w, const ConfigsArgs& a) {
     if (!a.report_only) {
       if (!a.quiet)
         std::fprintf(stderr, "millsim compare-configs: %s (%s): %zu speeds x %d seeds\n", c.name.c_str(), c.scene.c_str(),
-                     plan.speeds.size(), c.seeds);
+                     c.speeds.size(), c.seeds);
       const sweep::Counts n = s.run_points(sweep::design_points(s.plan()), "design");
       failed += n.failed;
       if (g_stop.load()) break;

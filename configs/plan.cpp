@@ -79,6 +79,16 @@ ComparePlan load_compare_plan(const std::string& path) {
     const std::int64_t own = t.integer("seeds", seeds);
     if (own < 1 || own > 1000) t.fail("seeds", "must be in [1, 1000]");
     c.seeds = static_cast<int>(own);
+    c.speeds = p.speeds;
+    if (t.has("speeds")) {
+      c.speeds = numbers(t, "speeds");
+      for (std::size_t i = 0; i < c.speeds.size(); ++i) {
+        if (std::find(p.speeds.begin(), p.speeds.end(), c.speeds[i]) == p.speeds.end())
+          t.fail("speeds", "each must be one of the plan's speeds (curves share their speeds)");
+        if (i > 0 && !(c.speeds[i] > c.speeds[i - 1])) t.fail("speeds", "must increase");
+      }
+      if (c.speeds.size() < 3) t.fail("speeds", "needs at least 3 speeds");
+    }
     p.configs.push_back(c);
   }
   if (top.has("reference_speeds")) {
@@ -110,7 +120,7 @@ std::string sweep_plan_text(const Config& c, const ComparePlan& p) {
   o << "set = [";
   for (std::size_t i = 0; i < c.sets.size(); ++i) o << (i ? ", " : "") << quoted(c.sets[i]);
   o << "]\nseeds = " << c.seeds << "\nkeep = \"measurements\"\n\n[[factors]]\nkey = \"" << kSpeedKey << "\"\nvalues = [";
-  for (std::size_t i = 0; i < p.speeds.size(); ++i) o << (i ? ", " : "") << sweep::toml_text(p.speeds[i]);
+  for (std::size_t i = 0; i < c.speeds.size(); ++i) o << (i ? ", " : "") << sweep::toml_text(c.speeds[i]);
   o << "]\n";
   return o.str();
 }

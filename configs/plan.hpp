@@ -18,6 +18,7 @@ struct Config {
   std::string scene;   // absolute
   std::vector<std::string> sets;  // the plan's sets, then the configuration's own
   int seeds = 0;       // replicates per speed
+  std::vector<double> speeds;  // the plan's, or the configuration's own subset (a costly one)
 };
 
 struct ComparePlan {

@@ -25,7 +25,7 @@ TEST(HealthWatch, EscapesAndDeepOverlapsEndTheRunWithoutAFile) {
       {"--set simulation.gravity=[0,-1e30,0] --duration 1 --set simulation.settle_time=0.2", "39 bodies left the mill"},
       // 1e6 % critical: the liner drives bodies into each other faster than the springs hold.
       {"--set drive.speed_percent_critical=1e6 --duration 1 --set simulation.settle_time=0.2",
-       "a contact overlaps by "},
+       "a contact between body "},
   };
   for (const auto& [args, what] : rows) {
     const CliResult r = run_lab2d(d, args);

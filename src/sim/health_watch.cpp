@@ -27,7 +27,11 @@ Health check_health(const MillModel& m, const MillState& s) {
   for (const Contact& c : s.contacts) {
     double r = m.bodies[c.a].radius;
     if (c.b >= 0) r = std::min(r, m.bodies[c.b].radius);
-    h.worst_overlap = std::max(h.worst_overlap, c.delta / r);
+    if (c.delta / r > h.worst_overlap) {
+      h.worst_overlap = c.delta / r;
+      h.worst_a = c.a;
+      h.worst_b = c.b;
+    }
   }
   const EnergyLedger& e = s.energy;
   const double scale = std::max({std::abs(e.work_in), e.dissipated(), std::abs(e.kinetic0) + std::abs(e.potential0), 1.0});
@@ -53,10 +57,19 @@ std::string health_failure(const MillModel& m, const MillState& s, const Health&
     return buf;
   }
   if (h.worst_overlap > kMaxOverlap) {
+    // Which pair: the soft springs usually give way under one heavy body.
+    auto name = [&](int i) {
+      const std::string& n = m.bodies[i].name;
+      return "body " + std::to_string(i) + (n.empty() ? " (charge)" : " (" + n + ")");
+    };
+    std::string pair;
+    if (h.worst_a >= 0)
+      pair = " between " + name(h.worst_a) + " and " +
+             (h.worst_b >= 0 ? name(h.worst_b) : "mill part " + m.parts[-1 - h.worst_b].name);
     std::snprintf(buf, sizeof buf,
-                  "t = %.4g s: a contact overlaps by %.3g of the body's radius (limit %.2g): the springs are too soft "
+                  "t = %.4g s: a contact%s overlaps by %.3g of the smaller radius (limit %.2g): the springs are too soft "
                   "for the loads, or dt too large",
-                  s.time, h.worst_overlap, kMaxOverlap);
+                  s.time, pair.c_str(), h.worst_overlap, kMaxOverlap);
     return buf;
   }
   if (h.balance > kMaxBalance) {

@@ -13,6 +13,7 @@ namespace millsim {
 struct Health {
   int escaped = 0;            // bodies outside the mill's hull now
   double worst_overlap = 0;   // largest contact overlap over the smaller radius involved
+  int worst_a = -1, worst_b = 0;  // its contact's bodies (b < 0: mill part -1 - b)
   double balance = 0;         // |balance error| over the ledger's scale
 };
 
