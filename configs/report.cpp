@@ -133,10 +133,8 @@ nlohmann::json write_report(const ComparePlan& plan, const std::map<std::string,
   std::ostringstream tc;
   tc << "config,reading,speed_percent,lo,hi,slope_below,slope_above\n";
   std::vector<plots::CategorySeries> tseries(readings().size());
-  std::vector<std::string> rows;
   for (std::size_t k = 0; k < readings().size(); ++k) tseries[k].title = readings()[k].label;
   for (const Config& c : plan.configs) {
-    rows.push_back(c.label);
     nlohmann::json cj;
     cj["name"] = c.name;
     cj["label"] = c.label;
@@ -203,8 +201,10 @@ nlohmann::json write_report(const ComparePlan& plan, const std::map<std::string,
                        panel("shoulder_deg", "shoulder [deg from bottom]"), panel("toe_deg", "toe [deg from bottom]"),
                        panel("Er_mean", "mean E_r [J/kg]")},
                       refs);
+  std::vector<std::string> names;
+  for (const Config& c : plan.configs) names.push_back(c.name);
   plots::interval_chart(out_dir + "/transitions.png", "Transition speeds read from the curves, 95 % bootstrap over seeds",
-                        "mill speed [% of critical]", rows, tseries, refs);
+                        "mill speed [% of critical]", names, tseries, refs);
   if (!plan.profile_speeds.empty()) {
     std::vector<std::string> cols;
     for (double s : plan.profile_speeds) cols.push_back(num(s) + " %");
@@ -224,8 +224,11 @@ nlohmann::json write_report(const ComparePlan& plan, const std::map<std::string,
     for (const auto& row : grids)
       for (const auto& g : row)
         if (!g.v.empty()) R = g.x1;
-    plots::heat_map_table(out_dir + "/profiles.png", "Time-averaged charge occupancy (each map scaled to its peak)", "",
-                          rows, cols, grids, R);
+    for (auto& row : grids)
+      for (auto& g : row)
+        if (g.v.empty()) g.x0 = g.y0 = -R, g.x1 = g.y1 = R;  // not run yet: the mill's outline alone
+    plots::heat_map_table(out_dir + "/profiles.png", "Time-averaged charge occupancy (each map scaled to its peak; +x the lifted side)", "",
+                          names, cols, grids, R);
   }
   measure::write_json(out_dir + "/report.json", j);
   return j;

@@ -242,9 +242,10 @@ std::string vlines_script(const std::vector<VLine>& lines, bool labels) {
     const std::string x = std::to_string(lines[i].x);
     s += "set arrow " + std::to_string(100 + i) + " from first " + x + ", graph 0 to first " + x +
          ", graph 1 nohead dt 3 lw 1 lc rgb '#606060' back\n";
+    // Staggered in height: reference speeds sit close together (Davis 100, Rose 104).
     if (labels)
-      s += "set label " + std::to_string(100 + i) + " " + quote(lines[i].label) + " at first " + x +
-           ", graph 1.02 center font ',9' noenhanced\n";
+      s += "set label " + std::to_string(100 + i) + " " + quote(lines[i].label) + " at first " + x + ", graph " +
+           (i % 2 ? "1.09" : "1.03") + " center font ',9' noenhanced\n";
   }
   return s;
 }
@@ -269,13 +270,15 @@ void error_panels(const std::string& png, const std::string& title, const std::s
                   const std::vector<Panel>& panels, const std::vector<VLine>& lines) {
   Scratch sc;
   const std::size_t n = panels.size();
-  std::string script = "set multiplot layout " + std::to_string(n) + ",1 title " + quote(title) + " noenhanced\n" +
-                       "set grid\nset lmargin 12\nset rmargin 4\nset offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05\n";
+  // Equal panels on the left, the key once on the right beside the first.
+  std::string script = "set multiplot layout " + std::to_string(n) + ",1 title " + quote(title) +
+                       " noenhanced margins 0.08,0.74,0.07,0.92 spacing 0.06\n" +
+                       "set grid\nset offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05\n";
   for (std::size_t p = 0; p < n; ++p) {
     script += "unset label\nunset arrow\n" + vlines_script(lines, p == 0);
     script += "set ylabel " + quote(panels[p].ylabel) + " noenhanced\n";
-    script += p + 1 == n ? "set xlabel " + quote(xlabel) + " noenhanced\nset key outside bottom center horizontal\n"
-                         : "unset xlabel\nset key off\n";
+    script += p + 1 == n ? "set xlabel " + quote(xlabel) + " noenhanced\n" : "unset xlabel\n";
+    script += p == 0 ? "set key at screen 0.99, screen 0.9 right top Left reverse spacing 1.3 font ',10'\n" : "set key off\n";
     std::string terms;
     int with_data = 0;
     for (std::size_t k = 0; k < panels[p].series.size(); ++k) {
@@ -310,7 +313,7 @@ void error_panels(const std::string& png, const std::string& title, const std::s
     }
   }
   script += "unset multiplot\n";
-  run(sc, script, png, "1000," + std::to_string(120 + 260 * n));
+  run(sc, script, png, "1300," + std::to_string(120 + 260 * n));
 }
 
 void interval_chart(const std::string& png, const std::string& title, const std::string& xlabel,
@@ -318,10 +321,11 @@ void interval_chart(const std::string& png, const std::string& title, const std:
                     const std::vector<VLine>& lines) {
   Scratch sc;
   const std::size_t n = rows.size();
-  std::string script = "set title " + quote(title) + " noenhanced offset 0,1\nset xlabel " + quote(xlabel) +
-                       " noenhanced\nset grid xtics\nset key outside bottom center horizontal\nset lmargin 30\n" +
-                       "set yrange [-0.7:" + std::to_string(static_cast<double>(n) - 0.3) + "] reverse\nset ytics (";
-  for (std::size_t i = 0; i < n; ++i) script += (i ? ", " : "") + quote(rows[i]) + " " + std::to_string(i);
+  // Row i at height n - 1 - i: the first row on top, as it reads in a table.
+  std::string script = "set title " + quote(title) + " noenhanced offset 0,2\nset xlabel " + quote(xlabel) +
+                       " noenhanced\nset grid xtics\nset key outside bottom center horizontal\nset lmargin 24\nset tmargin 5\n" +
+                       "set yrange [-0.7:" + std::to_string(static_cast<double>(n) - 0.3) + "]\nset ytics (";
+  for (std::size_t i = 0; i < n; ++i) script += (i ? ", " : "") + quote(rows[i]) + " " + std::to_string(n - 1 - i);
   script += ") noenhanced\n" + vlines_script(lines, true);
   // The range holds the reference lines and every interval, so an empty chart still draws.
   double x0 = INFINITY, x1 = -INFINITY;
@@ -342,7 +346,7 @@ void interval_chart(const std::string& png, const std::string& title, const std:
     int points = 0;
     for (std::size_t i = 0; i < e.y.size() && i < n; ++i)
       if (std::isfinite(e.y[i])) {
-        d << e.y[i] << " " << static_cast<double>(i) + off << " " << e.lo[i] << " " << e.hi[i] << "\n";
+        d << e.y[i] << " " << static_cast<double>(n - 1 - i) - off << " " << e.lo[i] << " " << e.hi[i] << "\n";
         ++points;
       }
     const std::string style = "pt 7 ps 1 lc rgb '" + std::string(kColours[k % 7]) + "' title " + quote(e.title) + " noenhanced";
