@@ -48,17 +48,25 @@ ChargeSeries series(std::size_t n, std::size_t T, double omega, F pose) {
 
 TEST(ChargeFeatures, RigidlyTurningChargeCentrifugesAndTumblingOneDoesNot) {
   const double omega = 3.0, r = 0.7;  // 4.3 revolutions in 9 s
-  // Half the bodies ride on the shell, half swing +-60 deg about the bottom (a tumbling bed).
-  const ChargeSeries c = series(10, 900, omega, [&](double t, std::size_t i, Vec3& x, Vec3& v, Vec3& w) {
-    const double a = i < 5 ? omega * t + 0.6 * i : -M_PI / 2 + (M_PI / 3) * std::sin(2.1 * t + i);
-    x = Vec3(r * std::cos(a), r * std::sin(a), 0.05);
+  // Bodies 0-4 ride on the shell, 5-9 swing +-60 deg about the bottom (a tumbling bed), and
+  // 10-11 go round the axis on a circle through the mill's middle, once per mill turn (fliers
+  // thrown over the axis): they orbit but do not centrifuge.
+  const ChargeSeries c = series(12, 900, omega, [&](double t, std::size_t i, Vec3& x, Vec3& v, Vec3& w) {
+    if (i >= 10) {
+      const double a = omega * t + i;  // a circle of radius 0.35 centred 0.3 m off the axis
+      x = Vec3(0.3 + 0.35 * std::cos(a), 0.35 * std::sin(a), 0.05);
+    } else {
+      const double a = i < 5 ? omega * t + 0.6 * i : -M_PI / 2 + (M_PI / 3) * std::sin(2.1 * t + i);
+      x = Vec3(r * std::cos(a), r * std::sin(a), 0.05);
+    }
     v = Vec3::Zero();
     w = Vec3::Zero();
   });
   const Centrifuging f = centrifuging(c, 0.0, 9.0);
-  EXPECT_EQ(f.bodies, 10);
-  EXPECT_DOUBLE_EQ(f.fraction, 0.5);
-  EXPECT_NEAR(f.mean_turn_ratio, 0.5, 0.03);  // the swingers gain a fraction of a turn at most
+  EXPECT_EQ(f.bodies, 12);
+  EXPECT_DOUBLE_EQ(f.fraction, 5.0 / 12.0);
+  EXPECT_DOUBLE_EQ(f.orbiting, 7.0 / 12.0);
+  EXPECT_NEAR(f.mean_turn_ratio, 7.0 / 12.0, 0.03);  // the swingers gain a fraction of a turn at most
   EXPECT_NEAR(f.revolutions, omega * 8.99 / (2 * M_PI), 1e-9);
   EXPECT_THROW(centrifuging(c, 0.0, 1.0), InputError) << "under one revolution";
 }
