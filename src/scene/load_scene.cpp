@@ -286,7 +286,23 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
       if (other.instrumented && other.name == b.name)
         t.fail("name", "\"" + b.name + "\" names another [[instrumented]] body already (names must be unique)");
     b.instrumented = true;
-    if (t.has("position")) b.start = t.vec3("position");
+    if (t.has("position")) {
+      b.start = t.vec3("position");
+      // Placed as lying bodies are (a cylinder along the axis), it must fit inside the mill.
+      const double across = b.radius, along = b.shape == Shape::Cylinder ? 0.5 * b.length : b.radius;
+      const Vec3& x = *b.start;
+      char msg[240];
+      if (m.mill_radius > 0 && std::hypot(x.x(), x.y()) + across > m.mill_radius) {
+        std::snprintf(msg, sizeof msg, "body outside the mill: %.4g m from the axis plus its radius %.4g m > mill.radius %.4g m",
+                      std::hypot(x.x(), x.y()), across, m.mill_radius);
+        t.fail("position", msg);
+      }
+      if (m.mill_length > 0 && (x.z() - along < 0 || x.z() + along > m.mill_length)) {
+        std::snprintf(msg, sizeof msg, "body outside the mill: it spans z = %.4g..%.4g m, mill.length is %.4g m",
+                      x.z() - along, x.z() + along, m.mill_length);
+        t.fail("position", msg);
+      }
+    }
     m.bodies.push_back(b);
     InstrumentSpec spec = read_instruments(t);
     spec.body = m.body_count() - 1;

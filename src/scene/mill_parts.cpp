@@ -108,6 +108,68 @@ void check_extent(const TableReader& mill, const MillSize& size, const std::vect
                             " m along the axis (check mill.scale, mill.axis and mill.offset)");
 }
 
+// Distance along the ray o + t d (t > 0) to the triangle, or infinity (Moller-Trumbore, both faces).
+double ray_hit(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 e1 = b - a, e2 = c - a, p = d.cross(e2);
+  const double det = e1.dot(p);
+  if (std::abs(det) < 1e-300) return INFINITY;
+  const Vec3 s = o - a;
+  const double u = s.dot(p) / det;
+  if (u < -1e-9 || u > 1 + 1e-9) return INFINITY;
+  const Vec3 q = s.cross(e1);
+  const double v = d.dot(q) / det;
+  if (v < -1e-9 || u + v > 1 + 1e-9) return INFINITY;
+  const double t = e2.dot(q) / det;
+  return t > 0 ? t : INFINITY;
+}
+
+// The shell must close around the axis: rays from the axis every half degree, at a
+// quarter, half and three quarters of the length, must each meet a part within 1.25 R.
+// A gap wider than half a degree (6.6 mm at the lab's R) is one a body can leave by;
+// the run would otherwise lose bodies and be stopped by the health watch mid-run.
+// End walls are not required (a planar run needs none).
+void check_enclosure(const TableReader& mill, const MillSize& size, const std::vector<MeshPart>& parts) {
+  if (parts.empty() || !(size.radius > 0) || !(size.length > 0)) return;
+  constexpr int kRays = 720;
+  for (double f : {0.25, 0.5, 0.75}) {
+    const Vec3 o(0, 0, f * size.length);
+    std::vector<bool> hit(kRays, false);
+    // Each triangle is tested only against the rays whose angle it spans.
+    for (const auto& p : parts)
+      for (const auto& t : p.mesh.triangles) {
+        const Vec3 &a = p.mesh.vertices[t[0]], &b = p.mesh.vertices[t[1]], &c = p.mesh.vertices[t[2]];
+        const double zmin = std::min({a.z(), b.z(), c.z()}), zmax = std::max({a.z(), b.z(), c.z()});
+        if (o.z() < zmin - 1e-9 || o.z() > zmax + 1e-9) continue;
+        double lo = INFINITY, hi = -INFINITY;
+        const double a0 = std::atan2(a.y(), a.x());
+        for (const Vec3* v : {&a, &b, &c}) {
+          const double ang = a0 + std::remainder(std::atan2(v->y(), v->x()) - a0, 2 * M_PI);
+          lo = std::min(lo, ang);
+          hi = std::max(hi, ang);
+        }
+        // A triangle spanning the axis itself (an end wall's fan) covers every angle.
+        const bool around = hi - lo > M_PI;
+        const int k0 = around ? 0 : static_cast<int>(std::floor(lo / (2 * M_PI) * kRays)) - 1;
+        const int k1 = around ? kRays - 1 : static_cast<int>(std::ceil(hi / (2 * M_PI) * kRays)) + 1;
+        for (int k = k0; k <= k1; ++k) {
+          const int idx = ((k % kRays) + kRays) % kRays;
+          if (hit[idx]) continue;
+          const double th = 2 * M_PI * idx / kRays;
+          if (ray_hit(o, Vec3(std::cos(th), std::sin(th), 0), a, b, c) <= 1.25 * size.radius) hit[idx] = true;
+        }
+      }
+    for (int k = 0; k < kRays; ++k)
+      if (!hit[k]) {
+        char b[200];
+        std::snprintf(b, sizeof b,
+                      "the mill's meshes leave a gap: a ray from the axis at %.1f deg (from +x), z = %.4g m, meets no "
+                      "part within 1.25 mill.radius (a hole in the shell, or a mesh not closed around the axis)",
+                      360.0 * k / kRays, o.z());
+        mill.fail("parts", b);
+      }
+  }
+}
+
 }  // namespace
 
 std::vector<MeshPart> read_mill_parts(const TableReader& mill, const MillSize& size, const std::filesystem::path& base,
@@ -154,6 +216,7 @@ std::vector<MeshPart> read_mill_parts(const TableReader& mill, const MillSize& s
       if (profile.has(key)) profile.fail(key, "has no effect: no [[mill.parts]] part is generated");
   }
   check_extent(mill, size, parts);
+  check_enclosure(mill, size, parts);
   if (!frame)
     for (const char* key : {"axis", "scale", "offset"})
       if (mill.has(key))
