@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "geometry/mesh_loader.hpp"
@@ -42,6 +43,7 @@ TEST(MillEnclosure, AShellWithAHoleIsRefusedNamingWhere) {
   std::ofstream(d / "holed.toml") << scene;
   const std::string e = error_of([&] { (void)load_scene(d / "holed.toml"); });
   EXPECT_NE(e.find("mill.parts: the mill's meshes leave a gap: a ray from the axis at 4"), std::string::npos) << e;
+  std::printf("[enclosure] %s\n", e.c_str());
   // The intact shell passes, as every shipped scene does.
   EXPECT_NO_THROW((void)load_scene(src + "/scenes/lab-2d.toml"));
   EXPECT_NO_THROW((void)load_scene(src + "/scenes/lab-3d.toml"));
