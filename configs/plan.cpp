@@ -45,7 +45,7 @@ ComparePlan load_compare_plan(const std::string& path) {
   ComparePlan p;
   p.source = path;
   p.speeds = numbers(top, "speeds");
-  if (p.speeds.size() < 3) top.fail("speeds", "needs at least 3 speeds (a transition is read from the curve)");
+  if (p.speeds.size() < 4) top.fail("speeds", "needs at least 4 speeds (a transition is read from the curve)");
   for (std::size_t i = 0; i < p.speeds.size(); ++i) {
     if (!(p.speeds[i] > 0 && p.speeds[i] < 1000)) top.fail("speeds", "must be percentages of critical in (0, 1000)");
     if (i > 0 && !(p.speeds[i] > p.speeds[i - 1])) top.fail("speeds", "must increase");
@@ -87,7 +87,7 @@ ComparePlan load_compare_plan(const std::string& path) {
           t.fail("speeds", "each must be one of the plan's speeds (curves share their speeds)");
         if (i > 0 && !(c.speeds[i] > c.speeds[i - 1])) t.fail("speeds", "must increase");
       }
-      if (c.speeds.size() < 3) t.fail("speeds", "needs at least 3 speeds");
+      if (c.speeds.size() < 4) t.fail("speeds", "needs at least 4 speeds");
     }
     p.configs.push_back(c);
   }

@@ -127,11 +127,11 @@ TEST(CompareConfigs, BadPlansAreRefusedNamingTheKey) {
     EXPECT_FALSE(std::filesystem::exists(d / "study/report")) << text;
     return r.err;
   };
-  EXPECT_NE(refused("speeds = [60.0, 50.0, 70.0]\n[[configs]]\nname = \"a\"\nscene = \"" + scene + "\"\n").find("speeds: must increase"),
+  EXPECT_NE(refused("speeds = [60.0, 50.0, 70.0, 80.0]\n[[configs]]\nname = \"a\"\nscene = \"" + scene + "\"\n").find("speeds: must increase"),
             std::string::npos);
-  EXPECT_NE(refused("speeds = [60.0, 70.0, 80.0]\n[[configs]]\nname = \"a b\"\nscene = \"" + scene + "\"\n").find("configs.0.name"),
+  EXPECT_NE(refused("speeds = [60.0, 70.0, 80.0, 90.0]\n[[configs]]\nname = \"a b\"\nscene = \"" + scene + "\"\n").find("configs.0.name"),
             std::string::npos);
-  EXPECT_NE(refused("speeds = [60.0, 70.0, 80.0]\n[[configs]]\nname = \"a\"\nscene = \"" + scene +
+  EXPECT_NE(refused("speeds = [60.0, 70.0, 80.0, 90.0]\n[[configs]]\nname = \"a\"\nscene = \"" + scene +
                     "\"\nset = [\"contact.no_such=1\"]\n")
                 .find("contact.no_such"),
             std::string::npos);
