@@ -135,6 +135,11 @@ TEST(CompareConfigs, BadPlansAreRefusedNamingTheKey) {
                     "\"\nset = [\"contact.no_such=1\"]\n")
                 .find("contact.no_such"),
             std::string::npos);
+  // A configuration's own speeds must be the plan's: curves are compared speed by speed.
+  EXPECT_NE(refused("speeds = [60.0, 70.0, 80.0, 90.0]\n[[configs]]\nname = \"a\"\nscene = \"" + scene +
+                    "\"\nspeeds = [60.0, 75.0, 80.0, 90.0]\n")
+                .find("configs.0.speeds: each must be one of the plan's speeds"),
+            std::string::npos);
 }
 
 }  // namespace
