@@ -32,12 +32,8 @@ std::string quoted(const std::string& s) { return nlohmann::json(s).dump(); }
 }  // namespace
 
 ComparePlan load_compare_plan(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot read");
-  std::ostringstream text;
-  text << in.rdbuf();
   toml::table root;
-  parse_toml(text.str(), path, root);
+  parse_toml_file(path, root);
   SceneContext ctx;
   ctx.source = path;
   TableReader top(&root, "", &ctx);

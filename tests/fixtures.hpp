@@ -22,6 +22,18 @@ inline BodyModel sphere(double radius, double mass, int material = 0) {
   return b;
 }
 
+// A solid cylinder; its axis is the body-frame y axis.
+inline BodyModel cylinder(double radius, double length, double mass, int material = 0) {
+  BodyModel b;
+  b.shape = Shape::Cylinder;
+  b.radius = radius;
+  b.length = length;
+  b.mass = mass;
+  b.inertia = solid_inertia(Shape::Cylinder, mass, radius, length);
+  b.material = material;
+  return b;
+}
+
 // A square floor in the plane y = 0, normal +y, cut into n x n cells of two triangles.
 inline TriangleMesh floor_mesh(double half, int n = 1) {
   TriangleMesh m;

@@ -11,16 +11,6 @@
 namespace millsim::test {
 namespace {
 
-BodyModel cylinder(double radius, double length, double mass) {
-  BodyModel b;
-  b.shape = Shape::Cylinder;
-  b.radius = radius;
-  b.length = length;
-  b.mass = mass;
-  b.inertia = solid_inertia(Shape::Cylinder, mass, radius, length);
-  return b;
-}
-
 TEST(CylinderContact, LyingCylinderActsOnceAtTheMiddleOfItsLineContact) {
   const double r = 0.0575, L = 0.092, mass = 0.4843, g = 9.81;
   ModelSpec spec;

@@ -19,22 +19,12 @@
 namespace millsim::test {
 namespace {
 
-BodyModel disk(double radius, double length, double mass) {
-  BodyModel b;
-  b.shape = Shape::Cylinder;
-  b.radius = radius;
-  b.length = length;
-  b.mass = mass;
-  b.inertia = solid_inertia(Shape::Cylinder, mass, radius, length);
-  return b;
-}
-
 TEST(Planar, DiskOnAnInclineRollsAtTwoThirdsGSinThetaOrSlides) {
   const double r = 0.0575, L = 0.092, mass = 0.4843, g = 9.81, mu = 0.35;  // rolls below tan = 1.05
   for (double deg : {10.0, 30.0, 40.0, 55.0, 70.0}) {
     const double th = deg * M_PI / 180;
     ModelSpec spec;
-    spec.bodies = {disk(r, L, mass)};
+    spec.bodies = {cylinder(r, L, mass)};  // a disk lying along z
     spec.parts = {floor_mesh(2.0, 40)};
     spec.pair = pair(1e6, 0.3, mu);  // stiff: the lever arm stays r
     spec.gravity = Vec3(g * std::sin(th), -g * std::cos(th), 0);

@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <fstream>
 #include <optional>
 #include <sstream>
 
@@ -316,6 +317,14 @@ void parse_toml(const std::string& text, const std::string& source, toml::table&
     o << source << ":" << e.source().begin.line << ": " << e.description();
     throw InputError(o.str());
   }
+}
+
+void parse_toml_file(const std::string& path, toml::table& out) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  parse_toml(text.str(), path, out);
 }
 
 void reject_unknown_keys(const toml::table& root, const SceneContext& ctx) { walk(root, "", ctx); }

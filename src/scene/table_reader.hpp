@@ -63,6 +63,8 @@ void apply_override(toml::table& root, const std::string& assignment, SceneConte
 
 // Parses TOML text into `out`; a syntax error becomes InputError "SOURCE:LINE: what".
 void parse_toml(const std::string& text, const std::string& source, toml::table& out);
+// The same from a file; "PATH: cannot read" when it cannot be opened.
+void parse_toml_file(const std::string& path, toml::table& out);
 
 // Reports the first key of the table that was never read.
 void reject_unknown_keys(const toml::table& root, const SceneContext& ctx);
