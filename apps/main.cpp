@@ -3,9 +3,11 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "memory_policy.hpp"
 #include "core/error.hpp"
 
 int main(int argc, char** argv) {
+  millsim::apps::set_memory_policy();
   CLI::App app{"millsim: DEM simulator of tumbling (ball) mills"};
   app.require_subcommand(1);
   app.set_version_flag("--version", MILLSIM_VERSION);

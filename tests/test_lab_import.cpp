@@ -432,8 +432,8 @@ TEST_F(LabImport, CsvReaderKeepsAskedColumnsInAskedOrder) {
   const auto t = millsim::lab::read_csv((dir / "t.csv").string(), {"a", "b"});
   ASSERT_EQ(t.columns, (std::vector<std::string>{"a", "b"}));
   ASSERT_EQ(t.rows.size(), 2u);
-  EXPECT_EQ(t.rows[0], (std::vector<double>{2, 1}));
-  EXPECT_EQ(t.rows[1], (std::vector<double>{4, 3}));
+  EXPECT_EQ(std::vector<double>(t.rows[0].begin(), t.rows[0].end()), (std::vector<double>{2, 1}));
+  EXPECT_EQ(std::vector<double>(t.rows[1].begin(), t.rows[1].end()), (std::vector<double>{4, 3}));
   EXPECT_EQ(t.line, (std::vector<int>{3, 5}));
 
   // Asking for no columns asks for all of them, so the text column must now be numbers.

@@ -12,16 +12,34 @@
 // numbers are read with std::from_chars, so the reader's locale does not matter.
 // CRLF line ends and a leading UTF-8 byte-order mark (spreadsheet exports) are
 // accepted.
+#include <span>
 #include <string>
 #include <vector>
 
 namespace millsim::lab {
 
+// The parsed cells, row after row in one array: a million-row gyro file as a vector per row
+// cost a million allocations. rows[i][j] reads as before.
+class Rows {
+ public:
+  explicit Rows(std::size_t width = 0) : width_(width) {}
+  std::size_t size() const { return width_ ? cells_.size() / width_ : 0; }
+  bool empty() const { return cells_.empty(); }
+  std::span<const double> operator[](std::size_t i) const { return {cells_.data() + i * width_, width_}; }
+  void reserve(std::size_t rows) { cells_.reserve(rows * width_); }
+  // A row of width() cells.
+  void append(const double* row) { cells_.insert(cells_.end(), row, row + width_); }
+
+ private:
+  std::size_t width_;
+  std::vector<double> cells_;
+};
+
 struct CsvTable {
   // The columns asked for, in the order asked (the file may order them any way),
   // or every header column when none were asked for. rows[i][j] is columns[j].
   std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
+  Rows rows;
   std::vector<int> line;  // line[i]: the file line of rows[i], for messages
 };
 

@@ -201,7 +201,7 @@ void check_rows(const std::string& file, const CsvTable& t, double max_gap,
   }
 }
 
-Vec3 vec(const std::vector<double>& row, std::size_t first) { return Vec3(row[first], row[first + 1], row[first + 2]); }
+Vec3 vec(std::span<const double> row, std::size_t first) { return Vec3(row[first], row[first + 1], row[first + 2]); }
 
 // Where one of our files is absent but a file named like it is there (Accel.csv,
 // temperature.txt), the data would otherwise be skipped as "absent" without a word.
@@ -243,6 +243,8 @@ measure::BodySeries import_lab(const std::string& folder, const ImportOptions& o
   {
     const std::string f = file("gyro.csv");
     const CsvTable t = read_csv(f, {"t", "wx", "wy", "wz"});
+    s.gyro.t.reserve(t.rows.size());
+    s.gyro.v.reserve(t.rows.size());
     check_rows(f, t, opt.max_gap_s, [&](std::size_t i, int line) {
       const Vec3 w = vec(t.rows[i], 1);
       if (w.norm() > kMaxRate)

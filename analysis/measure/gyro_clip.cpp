@@ -8,6 +8,7 @@ namespace millsim::measure {
 
 GyroClip gyro_clip(const BodySeries& b, double from, double to) {
   std::vector<Vec3> w;
+  w.reserve(b.gyro.t.size());
   for (std::size_t k = 0; k < b.gyro.t.size(); ++k)
     if (b.gyro.t[k] >= from && b.gyro.t[k] <= to) w.push_back(b.gyro.v[k].cwiseAbs());
   GyroClip c;

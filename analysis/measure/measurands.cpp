@@ -10,6 +10,8 @@ namespace {
 
 Samples rate_of(const Samples& e, const std::string& name) {
   Samples r{name, "W", {}, {}};
+  r.t.reserve(e.t.size());
+  r.x.reserve(e.t.size());
   for (std::size_t k = 0; k + 1 < e.t.size(); ++k) {
     r.t.push_back(e.t[k]);
     r.x.push_back((e.x[k + 1] - e.x[k]) / (e.t[k + 1] - e.t[k]));
@@ -38,6 +40,8 @@ std::vector<Samples> compute_measurands(const BodySeries& b, const MeasureOption
       ek.x.push_back(0.5 * b.mass * (v.x() * v.x() + v.y() * v.y()));
     }
   }
+  er.t.reserve(b.gyro.t.size());
+  er.x.reserve(b.gyro.t.size());
   for (std::size_t k = 0; k < b.gyro.t.size(); ++k) {
     if (!in_window(b.gyro.t[k])) continue;
     const Vec3& w = b.gyro.v[k];
@@ -53,10 +57,11 @@ std::vector<Samples> compute_measurands(const BodySeries& b, const MeasureOption
       std::snprintf(w, sizeof w, "from %.6g s to the end", opt.from);
     throw InputError(b.source + ": fewer than 10 samples in the window " + w);
   }
-  std::vector<Samples> out = {ep, ek, er, p};
-  out.push_back(rate_of(ek, "dEk_dt"));
-  out.push_back(rate_of(er, "dEr_dt"));
-  out.push_back(rate_of(ep, "dEp_dt"));
+  Samples dek = rate_of(ek, "dEk_dt"), der = rate_of(er, "dEr_dt"), dep = rate_of(ep, "dEp_dt");
+  // Moved, not copied: a lab file's E_r is a million samples.
+  std::vector<Samples> out;
+  out.reserve(7);
+  for (Samples* s : {&ep, &ek, &er, &p, &dek, &der, &dep}) out.push_back(std::move(*s));
   return out;
 }
 

@@ -21,9 +21,9 @@ Summary summarize(const Samples& s, std::uint64_t seed) {
   r.mean_ci_ess = ci.mean_ci_ess;
   r.sd_ci_ess = ci.sd_ci_ess;
   r.boot = stats::block_bootstrap(s.x, seed, 500, ci.block);
-  std::vector<double> sorted = s.x;
-  std::sort(sorted.begin(), sorted.end());
-  for (int k = 0; k <= 100; ++k) r.quantiles.push_back(stats::quantile_sorted(sorted, k / 100.0));
+  std::vector<double> ps;
+  for (int k = 0; k <= 100; ++k) ps.push_back(k / 100.0);
+  r.quantiles = stats::quantiles(s.x, ps);
   return r;
 }
 
@@ -47,8 +47,11 @@ nlohmann::json section(const Summary& s) {
             {"mean_ci95", interval(s.mean_ci_ess)},
             {"sd_ci95", interval(s.sd_ci_ess)}}},
           {"bootstrap",
-           {{"method", "circular block bootstrap, 500 replicates"},
+           {{"method", s.boot.resampled ? "circular block bootstrap, 500 replicates"
+                                        : "circular block bootstrap, large-sample limit (over " +
+                                              std::to_string(stats::kMaxResampledBlocks) + " blocks)"},
             {"block", s.boot.block},
+            {"blocks", s.boot.blocks},
             {"mean_ci95", interval(s.boot.mean)},
             {"sd_ci95", interval(s.boot.sd)},
             {"skewness_ci95", interval(s.boot.skewness)}}},

@@ -39,6 +39,43 @@ double quantile(std::vector<double> sample, double p) {
   return quantile_sorted(sorted_checked(std::move(sample), "quantile"), p);
 }
 
+namespace {
+
+// Puts the order statistics at positions [kb, ke) (sorted, unique, absolute: [first, last) starts
+// at position `offset`) in place, as a sort would.
+void select_order_statistics(double* first, double* last, const std::size_t* kb, const std::size_t* ke,
+                             std::size_t offset) {
+  if (kb == ke) return;
+  const std::size_t* mid = kb + (ke - kb) / 2;
+  double* nth = first + (*mid - offset);
+  std::nth_element(first, nth, last);
+  select_order_statistics(first, nth, kb, mid, offset);
+  select_order_statistics(nth + 1, last, mid + 1, ke, *mid + 1);
+}
+
+}  // namespace
+
+std::vector<double> quantiles(std::vector<double> x, const std::vector<double>& ps) {
+  if (x.empty()) throw std::invalid_argument("stats::quantile: empty sample");
+  for (double v : x)
+    if (std::isnan(v)) throw std::invalid_argument("stats::quantiles: NaN in the sample");
+  std::vector<std::size_t> need;
+  for (double p : ps) {
+    if (!(p >= 0 && p <= 1)) throw std::invalid_argument("stats::quantile: p must lie in [0, 1]");
+    const std::size_t lo = static_cast<std::size_t>(std::floor(static_cast<double>(x.size() - 1) * p));
+    need.push_back(lo);
+    if (lo + 1 < x.size()) need.push_back(lo + 1);
+  }
+  std::sort(need.begin(), need.end());
+  need.erase(std::unique(need.begin(), need.end()), need.end());
+  select_order_statistics(x.data(), x.data() + x.size(), need.data(), need.data() + need.size(), 0);
+  std::vector<double> q;
+  q.reserve(ps.size());
+  // quantile_sorted reads only positions lo and lo + 1, which are now those of the sorted sample.
+  for (double p : ps) q.push_back(quantile_sorted(x, p));
+  return q;
+}
+
 double kolmogorov_survival(double lambda) {
   if (!(lambda > 0)) return 1;
   if (lambda < 1.18) {

@@ -28,6 +28,10 @@ class EmpiricalCdf {
 double quantile_sorted(const std::vector<double>& sorted, double p);
 // Type-7 quantile of any sample (copies and sorts).
 double quantile(std::vector<double> sample, double p);
+// Type-7 quantiles of a sample at each p, the same numbers as quantile_sorted on the sorted sample,
+// by selecting only the order statistics they need (nth_element, divide and conquer): O(n log k)
+// for k quantiles instead of a full sort.
+std::vector<double> quantiles(std::vector<double> sample, const std::vector<double>& ps);
 
 struct KsResult {
   double d = 0;        // sup_x |F_a(x) - F_b(x)|

@@ -53,14 +53,28 @@ Interval sd_ci_ess(const std::vector<double>& x, double level = 0.95);
 // Circular block bootstrap (Politis & Romano 1992): each replicate joins blocks of `block` samples
 // starting at uniform random positions, wrapping at the end, cut to n; intervals are the
 // percentile ones (type-7 quantiles of the replicates at (1-level)/2, (1+level)/2).
+//
+// A replicate's moments come from prefix sums of the powers of (x - mean), two reads per block
+// whatever its length. A resample of more than `max_blocks` blocks (a long, weakly correlated series:
+// a million gyro rows with blocks of one) is not drawn: its percentile interval is replaced by the
+// bootstrap's large-sample limit, stat +- z sd*, with sd* the bootstrap's own linearised spread
+// computed exactly from the series: sd*^2 = (n/b) Var_s(B_s) / n^2, B_s the sum of the statistic's
+// empirical influence over the block starting at s (circular), Var_s over all n starts
+// (docs/measurands.md, Bootstrap). With that many blocks the two differ by the percentile
+// interval's Monte Carlo noise and an O(1/sqrt(blocks)) asymmetry, and drawing would cost
+// replicates x blocks random reads.
+inline constexpr std::size_t kMaxResampledBlocks = 10000;
 struct BootstrapResult {
   Interval mean, sd, skewness, kurtosis;
-  std::size_t block = 0;  // the block length used
+  std::size_t block = 0;    // the block length used
+  std::size_t blocks = 0;   // blocks per resample, ceil(n / block)
+  bool resampled = true;    // false: the large-sample limit above
 };
 // block = 0 picks automatic_block_length(x). Deterministic for a seed on every platform: the
 // positions come straight from std::mt19937_64's (standardised) output, no std:: distribution.
 BootstrapResult block_bootstrap(const std::vector<double>& x, std::uint64_t seed, int replicates = 1000,
-                                std::size_t block = 0, double level = 0.95);
+                                std::size_t block = 0, double level = 0.95,
+                                std::size_t max_blocks = kMaxResampledBlocks);
 // Politis & White (2004, corrected 2009) MSE-optimal circular-bootstrap block length for the mean,
 // b = (2 G^2 / D)^(1/3) n^(1/3), G = sum |k| R(k), D = 4/3 (sum R(k))^2, both sums over Sokal's window
 // above instead of their flat-top one; clamped to [1, min(3 sqrt(n), n/3)].
