@@ -8,12 +8,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "commands.hpp"
 #include "dynamics/initial_state.hpp"
 #include "dynamics/step.hpp"
 #include "geometry/lifter_mill.hpp"
 #include "geometry/stl_writer.hpp"
+#include "io/atomic_text.hpp"
 #include "scene/load_scene.hpp"
 
 namespace millsim::apps {
@@ -91,7 +93,7 @@ int bench(const BenchArgs& a) {
   }
   for (int n : a.balls) figs.push_back(measure("lab-3d x" + std::to_string(n), longer_lab3d(a.scenes + "/lab-3d.toml", n), a));
   if (!a.json.empty()) {
-    std::ofstream out(a.json + ".tmp");
+    std::ostringstream out;
     out << "[\n";
     for (std::size_t i = 0; i < figs.size(); ++i) {
       const Figure& f = figs[i];
@@ -101,8 +103,7 @@ int bench(const BenchArgs& a) {
           << ", \"books_s\": " << f.times.account << "}" << (i + 1 < figs.size() ? "," : "") << "\n";
     }
     out << "]\n";
-    out.close();
-    std::rename((a.json + ".tmp").c_str(), a.json.c_str());
+    io::write_text_atomically(a.json, out.str());
   }
   return 0;
 }

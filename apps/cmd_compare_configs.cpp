@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "configs/report.hpp"
 #include "core/error.hpp"
+#include "io/atomic_text.hpp"
 #include "output_path.hpp"
 #include "sweep/session.hpp"
 
@@ -25,12 +26,11 @@ struct ConfigsArgs {
 };
 
 void write_plan(const std::string& path, const std::string& text) {
-  {
-    std::ofstream o(path + ".tmp");
-    o << text;
-    if (!o) throw InputError(path + ": cannot write");
+  try {
+    io::write_text_atomically(path, text);
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
   }
-  std::filesystem::rename(path + ".tmp", path);
 }
 
 int coordinate(const sweep::World& w, const ConfigsArgs& a) {

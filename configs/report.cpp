@@ -8,6 +8,7 @@
 
 #include "configs/curves.hpp"
 #include "configs/transition.hpp"
+#include "io/atomic_text.hpp"
 #include "measure/json_file.hpp"
 #include "plots/gnuplot.hpp"
 
@@ -17,14 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-void write_text(const std::string& path, const std::string& text) {
-  {
-    std::ofstream o(path + ".tmp");
-    o << text;
-    if (!o) throw std::runtime_error(path + ": cannot write");
-  }
-  fs::rename(path + ".tmp", path);
-}
+void write_text(const std::string& path, const std::string& text) { io::write_text_atomically(path, text); }
 
 std::string num(double v) {
   if (!std::isfinite(v)) return "";

@@ -7,8 +7,10 @@
 #include <fstream>
 #include <map>
 #include <random>
+#include <sstream>
 
 #include "core/error.hpp"
+#include "io/atomic_text.hpp"
 #include "lab/lab_export.hpp"
 #include "measure/json_file.hpp"
 #include "measure/run_reader.hpp"
@@ -178,8 +180,7 @@ nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, co
                       {"library", lib.session().catalogue().path()}, {"seed", o.seed}};
   measure::write_json(out + "/blind.json", j);
   {
-    const std::string p = out + "/cases.csv";
-    std::ofstream f(p + ".tmp");
+    std::ostringstream f;
     f << "case,truth,strength,said,truth_rank,top1,top3,fitted,ci_lo,ci_hi,interval_holds,failing_before,failing_after,wall_s\n";
     for (const auto& r : rows) {
       if (r.contains("error")) continue;
@@ -189,12 +190,10 @@ nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, co
         << (r.contains("ci95") ? r["ci95"][0].dump() + "," + r["ci95"][1].dump() : std::string(",")) << ","
         << v("interval_holds") << "," << v("failing_before") << "," << v("failing_after") << "," << v("wall_s") << "\n";
     }
-    f.close();
-    fs::rename(p + ".tmp", p);
+    io::write_text_atomically(out + "/cases.csv", f.str());
   }
   {
-    const std::string p = out + "/confusion.csv";
-    std::ofstream f(p + ".tmp");
+    std::ostringstream f;
     f << "truth";
     for (const auto& c : cols) f << "," << c;
     f << "\n";
@@ -203,8 +202,7 @@ nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, co
       for (double x : m[i]) f << "," << x;
       f << "\n";
     }
-    f.close();
-    fs::rename(p + ".tmp", p);
+    io::write_text_atomically(out + "/confusion.csv", f.str());
   }
   plots::matrix_plot(out + "/confusion.png", "Blind check: truth against the diagnosis (" + std::to_string(n) + " cases)",
                      "diagnosis said", "truth", labels, cols, m);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "plots/gnuplot.hpp"
+#include "io/atomic_text.hpp"
 
 namespace millsim::diagnose {
 
@@ -287,12 +288,7 @@ void write_report(const std::string& out, const nlohmann::json& rep, const nlohm
   for (const auto& [png, cap] : figs) h << img(png, cap);
   h << "<p>Numbers: report.json. Method: docs/diagnosis.md.</p></body></html>\n";
   const std::string path = out + "/report.html";
-  {
-    std::ofstream f(path + ".tmp");
-    f << h.str();
-    if (!f) throw std::runtime_error(path + ": cannot write");
-  }
-  fs::rename(path + ".tmp", path);
+  io::write_text_atomically(path, h.str());
 }
 
 }  // namespace millsim::diagnose

@@ -1,21 +1,13 @@
 #pragma once
-// JSON results are written to a temporary name and renamed when complete.
-#include <filesystem>
-#include <fstream>
-#include <stdexcept>
+// JSON results are written whole or not at all (io::write_text_atomically).
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "io/atomic_text.hpp"
+
 namespace millsim::measure {
 
-inline void write_json(const std::string& path, const nlohmann::json& j) {
-  {
-    std::ofstream out(path + ".tmp");
-    out << j.dump(2) << "\n";
-    if (!out) throw std::runtime_error(path + ": cannot write");
-  }
-  std::filesystem::rename(path + ".tmp", path);
-}
+inline void write_json(const std::string& path, const nlohmann::json& j) { io::write_text_atomically(path, j.dump(2) + "\n"); }
 
 }  // namespace millsim::measure
