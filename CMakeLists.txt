@@ -10,6 +10,7 @@ endif()
 # -ffp-contract=off keeps results bit-identical whatever the compiler fuses.
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+include(cmake/sanitizers.cmake)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
@@ -88,3 +89,4 @@ target_compile_definitions(millsim_tests PRIVATE MILLSIM_BINARY="$<TARGET_FILE:m
 add_dependencies(millsim_tests millsim)
 include(GoogleTest)
 gtest_discover_tests(millsim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800)
+include(cmake/fuzz.cmake)

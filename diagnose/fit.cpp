@@ -102,9 +102,14 @@ NoiseModel noise_model(const Groups& g, const std::vector<std::string>& names_in
   const int F0 = static_cast<int>(names_in.size());
   Eigen::MatrixXd s = Eigen::MatrixXd::Zero(F0, F0);
   int dof = 0;
+  // Each setting's mean over its seeds, once: the pooled scatter, the top shares and the
+  // held-out calibration below all measure from it.
+  std::vector<Eigen::VectorXd> group_means(g.runs.size());
+  for (std::size_t k = 0; k < g.runs.size(); ++k)
+    if (g.runs[k].size() >= 2) group_means[k] = group_mean(g, static_cast<int>(k), names_in);
   for (std::size_t k = 0; k < g.runs.size(); ++k) {
     if (g.runs[k].size() < 2) continue;
-    const Eigen::VectorXd m = group_mean(g, static_cast<int>(k), names_in);
+    const Eigen::VectorXd& m = group_means[k];
     for (const auto& r : g.runs[k]) {
       Eigen::VectorXd d(F0);
       for (int j = 0; j < F0; ++j) d[j] = r.at(names_in[j]) - m[j];
@@ -113,6 +118,7 @@ NoiseModel noise_model(const Groups& g, const std::vector<std::string>& names_in
     dof += static_cast<int>(g.runs[k].size()) - 1;
   }
   if (dof < 2) throw InputError("the library has fewer than 3 seed-to-seed degrees of freedom: too few seeds to diagnose");
+  const Eigen::MatrixXd scatter = s;  // the sum of within-setting outer products
   s /= dof;
   // Each run's largest share of a measurand's pooled sum of squares: a measurand that
   // one run alone moves (a spectrum line that is zero but once) has no Gaussian noise
@@ -120,7 +126,7 @@ NoiseModel noise_model(const Groups& g, const std::vector<std::string>& names_in
   std::vector<double> top_share(F0, 0.0);
   for (std::size_t k = 0; k < g.runs.size(); ++k) {
     if (g.runs[k].size() < 2) continue;
-    const Eigen::VectorXd m = group_mean(g, static_cast<int>(k), names_in);
+    const Eigen::VectorXd& m = group_means[k];
     for (const auto& r : g.runs[k])
       for (int j = 0; j < F0; ++j) {
         const double d = r.at(names_in[j]) - m[j];
@@ -167,14 +173,14 @@ NoiseModel noise_model(const Groups& g, const std::vector<std::string>& names_in
       for (int a = 0; a < F; ++a) y[a] = r.at(nm.names[a]);
       ys[k].push_back(y);
     }
-  Eigen::MatrixXd raw = Eigen::MatrixXd::Zero(F, F);  // sum of within-setting outer products
+  Eigen::MatrixXd raw(F, F);  // sum of within-setting outer products, of the kept measurands
+  for (int a = 0; a < F; ++a)
+    for (int b = 0; b < F; ++b) raw(a, b) = scatter(keep[a], keep[b]);
   std::vector<Eigen::VectorXd> means(g.runs.size());
   for (std::size_t k = 0; k < ys.size(); ++k) {
     if (ys[k].size() < 2) continue;
-    means[k] = Eigen::VectorXd::Zero(F);
-    for (const auto& y : ys[k]) means[k] += y;
-    means[k] /= static_cast<double>(ys[k].size());
-    for (const auto& y : ys[k]) raw += (y - means[k]) * (y - means[k]).transpose();
+    means[k].resize(F);
+    for (int a = 0; a < F; ++a) means[k][a] = group_means[k][keep[a]];
   }
   double qsum = 0;
   int held = 0;
@@ -383,7 +389,8 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
   std::vector<double> w = g.windows;
   std::sort(w.begin(), w.end());
   const double lib_window = w.empty() ? NAN : w[w.size() / 2];
-  const LabData lab = lab_data(lab_measure, source, d.noise, lib_window);
+  d.lab = lab_data(lab_measure, source, d.noise, lib_window);
+  const LabData& lab = d.lab;
   d.window_ratio = std::isfinite(window_length(lab_measure)) ? lib_window / window_length(lab_measure) : NAN;
   d.names = lab.names;
   Context c{lab, d.noise, {}, {}, {}, 0};

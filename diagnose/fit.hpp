@@ -90,6 +90,7 @@ struct Diagnosis {
   nlohmann::json detectability;
   NoiseModel noise;
   double window_ratio = 1;
+  LabData lab;  // the lab's features and noise as the fit used them
 };
 
 // Runs with origin "library" and seeds up to the library's counts, by setting.

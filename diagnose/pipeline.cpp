@@ -114,10 +114,7 @@ nlohmann::json diagnose_lab(Library& lib, const std::string& lab_spec, const std
   std::vector<nlohmann::json> best_runs;
   const std::vector<int> order_base = model_orders(lab, base);
   nlohmann::json conf = {{"model", top ? top->label() : ""}};
-  const LabData L = lab_data(lab.summary, lab_spec, d.noise,
-                             rep["window_ratio_library_to_lab"].is_null()
-                                 ? NAN
-                                 : rep["window_ratio_library_to_lab"].get<double>() * window_length(lab.summary));
+  const LabData& L = d.lab;
   if (top && o.confirm_seeds > 0) {
     Setting s;
     s.effects = top->effects;

@@ -151,6 +151,11 @@ TEST(BadInput, TableOfRefusals) {
        E + "{D}/outcorr.csv:2: correction (-5000, 99999) px of frame 0 is outside the 320 x 240 px frame "
            "(x in [0, 320), y in [0, 240))",
        "{D}/t"},
+      // 3 (fuzzing, docs/fuzzing.md): sizes derived or read as int are bounded before the cast.
+      {"lifters past int", "run {S} -o {D}/x.h5 --set mill.lifters=4294967308" + quick, 2,
+       E + "--set mill.lifters: must be at most 100000 (got 4294967308)", "{D}/x.h5"},
+      {"threads past int", "run {S} -o {D}/x.h5 --set simulation.threads=4294967297" + quick, 2,
+       E + "--set simulation.threads: is out of range (got 4294967297)", "{D}/x.h5"},
   };
   for (const Row& r : table) {
     const std::string err = d / "err.txt";

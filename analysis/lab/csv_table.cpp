@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <string_view>
 #include <system_error>
 
@@ -55,9 +56,10 @@ CsvTable read_csv(const std::string& path, const std::vector<std::string>& requi
   if (!std::filesystem::is_regular_file(path, ec)) fail_at(path, 0, "not a regular file");
   // Line by line through a 1 MB buffer: a lab file of a million rows is ~70 MB, and holding it
   // whole costs that much memory and as many fresh pages (docs/performance.md).
-  std::vector<char> buffer(1 << 20);
+  constexpr std::size_t kBuffer = 1 << 20;
+  const std::unique_ptr<char[]> buffer(new char[kBuffer]);  // not zeroed: small files pay nothing
   std::ifstream in;
-  in.rdbuf()->pubsetbuf(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+  in.rdbuf()->pubsetbuf(buffer.get(), static_cast<std::streamsize>(kBuffer));
   in.open(path, std::ios::binary);
   if (!in) fail_at(path, 0, "cannot open for reading");
   const std::uintmax_t file_size = std::filesystem::file_size(path, ec);

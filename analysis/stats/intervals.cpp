@@ -36,21 +36,38 @@ void check_dof(double dof, const char* what) {
 struct FftPlans {
   fftw_plan forward, backward;
 };
-const FftPlans& plans_for(std::size_t len) {
-  static std::mutex mutex;
-  static std::map<std::size_t, FftPlans> plans;
-  const std::lock_guard<std::mutex> lock(mutex);
-  auto it = plans.find(len);
-  if (it == plans.end()) {
-    double* a = fftw_alloc_real(len);
-    fftw_complex* f = fftw_alloc_complex(len / 2 + 1);
-    const int n = static_cast<int>(len);
-    FftPlans p{fftw_plan_dft_r2c_1d(n, a, f, FFTW_ESTIMATE), fftw_plan_dft_c2r_1d(n, f, a, FFTW_ESTIMATE)};
-    fftw_free(f);
-    fftw_free(a);
-    it = plans.emplace(len, p).first;
+// Destroys its plans at exit, so that nothing of FFTW's is left allocated (LeakSanitizer).
+class PlanCache {
+ public:
+  ~PlanCache() {
+    for (auto& [len, p] : plans_) {
+      fftw_destroy_plan(p.forward);
+      fftw_destroy_plan(p.backward);
+    }
+    fftw_cleanup();  // the planner's own tables: no plan is alive at exit
   }
-  return it->second;
+  const FftPlans& get(std::size_t len) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    auto it = plans_.find(len);
+    if (it == plans_.end()) {
+      double* a = fftw_alloc_real(len);
+      fftw_complex* f = fftw_alloc_complex(len / 2 + 1);
+      const int n = static_cast<int>(len);
+      const FftPlans p{fftw_plan_dft_r2c_1d(n, a, f, FFTW_ESTIMATE), fftw_plan_dft_c2r_1d(n, f, a, FFTW_ESTIMATE)};
+      fftw_free(f);
+      fftw_free(a);
+      it = plans_.emplace(len, p).first;
+    }
+    return it->second;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::size_t, FftPlans> plans_;
+};
+const FftPlans& plans_for(std::size_t len) {
+  static PlanCache cache;
+  return cache.get(len);
 }
 
 // The smallest length >= n of the form 2^a 3^b 5^c 7^d, which FFTW transforms fast.

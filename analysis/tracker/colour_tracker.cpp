@@ -8,6 +8,7 @@
 #include <fstream>
 #include <numeric>
 #include <sstream>
+#include <string_view>
 
 #include "core/error.hpp"
 #include "lab/csv_table.hpp"
@@ -108,10 +109,12 @@ TrackerConfig read_tracker_config(const std::string& file) {
   } catch (const toml::parse_error& e) {
     throw InputError(file + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
   }
-  for (const auto& [k, v] : r.root)
-    if (std::find_if(std::begin(kKeys), std::end(kKeys), [&](const char* s) { return k.str() == s; }) ==
-        std::end(kKeys))
-      r.fail(&v, std::string(k.str()), std::string("unknown key (a tracker config has ") + kKeyList + ")");
+  for (const auto& [k, v] : r.root) {
+    // Named outside the lambda: clang before 16 cannot capture a structured binding.
+    const std::string_view key = k.str();
+    if (std::find_if(std::begin(kKeys), std::end(kKeys), [&](const char* s) { return key == s; }) == std::end(kKeys))
+      r.fail(&v, std::string(key), std::string("unknown key (a tracker config has ") + kKeyList + ")");
+  }
 
   TrackerConfig c;
   if (const toml::node* n = r.get("hue_range")) {

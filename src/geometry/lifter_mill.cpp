@@ -71,7 +71,12 @@ void add_cylinder(TriangleMesh& m, double radius, double length, int segments) {
 // of about 0.1 m cells. Only its part inside the shell can be touched; the grid
 // keeps every triangle's bounding box local, where a fan from the centre gives
 // slivers whose boxes reach across the wall and reach every body near it.
-int plate_cells(double radius) { return std::max(2, static_cast<int>(std::ceil(2.04 * radius / 0.1))); }
+// At most 256 cells a side (0.1 m cells up to a 12.5 m radius, larger cells beyond):
+// a radius in mm (762) would otherwise ask for 2.4e8 cells, and 1e10 overflows the int.
+int plate_cells(double radius) {
+  const double cells = std::ceil(2.04 * radius / 0.1);
+  return cells < 256 ? std::max(2, static_cast<int>(cells)) : 256;
+}
 
 TriangleMesh make_disk(double radius, double z, int /*segments*/, bool normal_plus_z) {
   TriangleMesh m;

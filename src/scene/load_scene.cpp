@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -137,7 +138,7 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   const std::int64_t seed = sim.integer("seed", 1);
   if (seed < 0) sim.fail("seed", "must be >= 0");
   m.seed = static_cast<std::uint64_t>(seed);
-  m.threads = static_cast<int>(sim.integer("threads", 1));
+  m.threads = sim.int32("threads", 1);
   if (m.threads != 1) sim.fail("threads", "only 1 is supported in this version");
   m.gravity = sim.vec3("gravity", Vec3(0, -9.81, 0));
   m.planar = sim.boolean("planar", false);
@@ -175,8 +176,12 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   if (m.mill_radius < 0) mill.fail("radius", "must be >= 0");
   if (m.mill_length < 0) mill.fail("length", "must be >= 0");
   m.placement.clearance = mill.number("clearance", 0.05);
-  m.lifters = static_cast<int>(mill.integer("lifters", 12));
-  if (m.lifters < 0) mill.fail("lifters", "must be >= 0");
+  const std::int64_t lifters = mill.integer("lifters", 12);
+  if (lifters < 0) mill.fail("lifters", "must be >= 0");
+  // Checked before the int cast, as mill.profile.segments is: 1e7 generated lifters
+  // took minutes and gigabytes, and 2^32 + 12 read as 12.
+  if (lifters > 100000) mill.fail("lifters", "must be at most 100000 (got " + std::to_string(lifters) + ")");
+  m.lifters = static_cast<int>(lifters);
   m.parts = read_mill_parts(mill, MillSize{m.mill_radius, m.mill_length, m.lifters}, base,
                             [&mats](const std::string& name) { return mats.index(name); });
   m.pe_origin = Vec3(0, -m.mill_radius, 0);  // the lowest point of the shell
@@ -253,16 +258,25 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
     } else {
       const double J = charge.in_range("fill_fraction", 0.0, 0.6, 0.3);
       if (!(m.mill_radius > 0 && m.mill_length > 0)) charge.fail("fill_fraction", "needs mill.radius and mill.length");
+      double n = 0;
       if (m.planar) {
         // One layer: the fill is of the cross-section's area, packed as disks (hexagonal: 0.907).
         const double packing = charge.in_range("packing", 0.1, 0.9069, 0.82);
-        count = static_cast<int>(std::lround(J * m.mill_radius * m.mill_radius * packing / (b.radius * b.radius)));
+        n = J * m.mill_radius * m.mill_radius * packing / (b.radius * b.radius);
       } else {
         const double packing = charge.in_range("packing", 0.1, 0.74, 0.6);
         const double vbody = b.shape == Shape::Sphere ? 4.0 / 3.0 * M_PI * std::pow(b.radius, 3)
                                                       : M_PI * b.radius * b.radius * b.length;
-        count = static_cast<int>(std::lround(J * M_PI * m.mill_radius * m.mill_radius * m.mill_length * packing / vbody));
+        n = J * M_PI * m.mill_radius * m.mill_radius * m.mill_length * packing / vbody;
       }
+      // The limit of charge.count, checked before the int conversion and before anything
+      // is allocated (a diameter 1000 times too small asks for 1e9 times the bodies).
+      if (!(n <= 100000000)) {
+        char msg[160];
+        std::snprintf(msg, sizeof msg, "gives %.3g bodies of this size, more than 100,000,000 (check charge.diameter)", n);
+        charge.fail("fill_fraction", msg);
+      }
+      count = static_cast<int>(std::lround(n));
     }
     const std::string placement = charge.string("placement", "lattice");
     if (placement != "lattice" && placement != "random") charge.fail("placement", "must be \"lattice\" or \"random\"");
@@ -364,17 +378,17 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   // scene says how the run is filmed; the renderer reads it from there.
   const TableReader cam = top.table("camera");
   FilmCameraSpec& fc = m.camera;
-  fc.width = static_cast<int>(cam.integer("width", fc.width));
-  fc.height = static_cast<int>(cam.integer("height", fc.height));
+  fc.width = cam.int32("width", fc.width);
+  fc.height = cam.int32("height", fc.height);
   if (fc.width < 16 || fc.height < 16 || fc.width > 8192 || fc.height > 8192 || fc.width % 2 || fc.height % 2)
     cam.fail(fc.width < 16 || fc.width > 8192 || fc.width % 2 ? "width" : "height",
              "must be an even number of px in 16..8192 (H.264 takes even sizes)");
   fc.fps = cam.in_range("fps", 0.1, 1e4, fc.fps);
   fc.distance = cam.in_range("distance", 0.01, 100.0, fc.distance);
   fc.hfov_deg = cam.in_range("hfov_deg", 0.0, 170.0, fc.hfov_deg);
-  fc.supersample = static_cast<int>(cam.integer("supersample", fc.supersample));
+  fc.supersample = cam.int32("supersample", fc.supersample);
   if (fc.supersample < 1 || fc.supersample > 8) cam.fail("supersample", "must be 1..8");
-  fc.shadows = static_cast<int>(cam.integer("shadows", fc.shadows));
+  fc.shadows = cam.int32("shadows", fc.shadows);
   if (fc.shadows != 0 && fc.shadows != 1) cam.fail("shadows", "must be 0 or 1");
 
   reject_unknown_keys(root, ctx);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -72,6 +73,13 @@ std::int64_t TableReader::integer(const std::string& key, std::optional<std::int
   auto v = n->value_exact<std::int64_t>();
   if (!v) fail(key, "must be an integer");
   return *v;
+}
+
+int TableReader::int32(const std::string& key, std::optional<int> fallback) const {
+  const std::int64_t v = integer(key, fallback ? std::optional<std::int64_t>(*fallback) : std::nullopt);
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    fail(key, "is out of range (got " + std::to_string(v) + ")");
+  return static_cast<int>(v);
 }
 
 bool TableReader::boolean(const std::string& key, std::optional<bool> fallback) const {

@@ -36,6 +36,8 @@ class TableReader {
   double positive(const std::string& key, std::optional<double> fallback = std::nullopt) const;
   double in_range(const std::string& key, double lo, double hi, std::optional<double> fallback = std::nullopt) const;
   std::int64_t integer(const std::string& key, std::optional<std::int64_t> fallback = std::nullopt) const;
+  // The same for keys held as int (counts, pixels): refused, not wrapped, outside int's range.
+  int int32(const std::string& key, std::optional<int> fallback = std::nullopt) const;
   std::string string(const std::string& key, std::optional<std::string> fallback = std::nullopt) const;
   bool boolean(const std::string& key, std::optional<bool> fallback = std::nullopt) const;  // true/false (or 1/0)
   Vec3 vec3(const std::string& key, std::optional<Vec3> fallback = std::nullopt) const;
