@@ -51,22 +51,6 @@ Interval percentile_interval(std::vector<double> v, double level) {
   return {quantile_sorted(v, 0.5 * (1 - level)), quantile_sorted(v, 0.5 * (1 + level))};
 }
 
-// Central moments m_k = (1/n) sum (x - mean)^k, two passes as in stats::moments.
-struct Central {
-  double mean, m2, m3, m4;
-};
-Central central(const std::vector<double>& x, double mean) {
-  double s2 = 0, s3 = 0, s4 = 0;
-  for (double v : x) {
-    const double d = v - mean, d2 = d * d;
-    s2 += d2;
-    s3 += d2 * d;
-    s4 += d2 * d2;
-  }
-  const double n = static_cast<double>(x.size());
-  return {mean, s2 / n, s3 / n, s4 / n};
-}
-
 // Power sums of (x - pivot)^k, k = 1..4, of every full block: sums[s] for the block of `block`
 // samples starting at s (circular), from prefix sums, so a replicate costs one read per block
 // whatever its length (the reads are random: one cache line each, not two). The pivot (the series'
@@ -186,7 +170,7 @@ Moments direct_moments(const std::vector<double>& x, const std::vector<std::size
 BootstrapResult resampled(const std::vector<double>& x, const Moments& whole, std::uint64_t seed, int replicates,
                           std::size_t b, double level) {
   const std::size_t n = x.size(), blocks = (n + b - 1) / b;
-  const Central c = central(x, whole.mean);
+  const CentralMoments c = central_moments(x, whole.mean);
   const PowerTable sums = block_sums(x, whole.mean, b);
   const std::size_t last_len = n - (blocks - 1) * b;
   std::mt19937_64 gen(seed);
@@ -248,12 +232,12 @@ Interval normal_limit(const std::vector<double>& x, double mean, double stat, st
 }
 
 BootstrapResult large_sample_limit(const std::vector<double>& x, const Moments& whole, std::size_t b, double level) {
-  const Central c = central(x, whole.mean);
+  const CentralMoments c = central_moments(x, whole.mean);
   const double z = normal_quantile(0.5 * (1 + level));
   BootstrapResult r;
   // Empirical influence functions (d = x - mean): of the mean, d; of m2, d^2 - m2; of m3,
   // d^3 - m3 - 3 m2 d; of m4, d^4 - m4 - 4 m3 d; sd, skewness and kurtosis by the chain rule.
-  r.mean = normal_limit(x, c.mean, whole.mean, b, z, [](double d) { return d; });
+  r.mean = normal_limit(x, whole.mean, whole.mean, b, z, [](double d) { return d; });
   if (!(c.m2 > 0)) {
     r.sd = {0, 0};
     r.skewness = r.kurtosis = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
@@ -263,12 +247,12 @@ BootstrapResult large_sample_limit(const std::vector<double>& x, const Moments& 
   const double g1 = m3 / std::pow(m2, 1.5), g2 = m4 / (m2 * m2);
   // sd = sqrt(n/(n-1) m2): its influence is (n/(n-1))^(1/2) (d^2 - m2) / (2 sd_pop).
   const double sd_scale = std::sqrt(static_cast<double>(x.size()) / static_cast<double>(x.size() - 1));
-  r.sd = normal_limit(x, c.mean, whole.sd, b, z,
+  r.sd = normal_limit(x, whole.mean, whole.sd, b, z,
                       [&](double d) { return sd_scale * (d * d - m2) / (2 * sd_pop); });
-  r.skewness = normal_limit(x, c.mean, whole.skewness, b, z, [&](double d) {
+  r.skewness = normal_limit(x, whole.mean, whole.skewness, b, z, [&](double d) {
     return (d * d * d - m3 - 3 * m2 * d) / std::pow(m2, 1.5) - 1.5 * g1 * (d * d - m2) / m2;
   });
-  r.kurtosis = normal_limit(x, c.mean, whole.kurtosis, b, z, [&](double d) {
+  r.kurtosis = normal_limit(x, whole.mean, whole.kurtosis, b, z, [&](double d) {
     const double d2 = d * d;
     return (d2 * d2 - m4 - 4 * m3 * d) / (m2 * m2) - 2 * g2 * (d2 - m2) / m2;
   });

@@ -6,6 +6,18 @@
 
 namespace millsim::stats {
 
+CentralMoments central_moments(const std::vector<double>& x, double mean) {
+  double s2 = 0, s3 = 0, s4 = 0;
+  for (double v : x) {
+    const double d = v - mean, d2 = d * d;
+    s2 += d2;
+    s3 += d2 * d;
+    s4 += d2 * d2;
+  }
+  const double n = static_cast<double>(x.size());
+  return {s2, s2 / n, s3 / n, s4 / n};
+}
+
 Moments moments(const std::vector<double>& x) {
   const std::size_t n = x.size();
   if (n < 2) throw std::invalid_argument("stats::moments: need at least 2 samples");
@@ -17,15 +29,8 @@ Moments moments(const std::vector<double>& x) {
     sum += v;
   }
   const double mean = sum / static_cast<double>(n);
-  double s2 = 0, s3 = 0, s4 = 0;
-  for (double v : x) {
-    const double d = v - mean, d2 = d * d;
-    s2 += d2;
-    s3 += d2 * d;
-    s4 += d2 * d2;
-  }
+  const auto [s2, m2, m3, m4] = central_moments(x, mean);
   const double nn = static_cast<double>(n);
-  const double m2 = s2 / nn, m3 = s3 / nn, m4 = s4 / nn;
   Moments m;
   m.n = n;
   m.mean = mean;

@@ -21,4 +21,11 @@ struct Moments {
 // Throws std::invalid_argument for n < 2 or any non-finite value.
 Moments moments(const std::vector<double>& x);
 
+// m_k = (1/n) sum (x_i - mean)^k, k = 2..4, about a given mean (moments' second pass), and the
+// sum s2 that m2 is s2 / n of; no checks.
+struct CentralMoments {
+  double s2 = 0, m2 = 0, m3 = 0, m4 = 0;
+};
+CentralMoments central_moments(const std::vector<double>& x, double mean);
+
 }  // namespace millsim::stats
