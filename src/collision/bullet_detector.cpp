@@ -3,12 +3,16 @@
 // mill mesh. Only collision detection is used; Bullet's solver never runs.
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+#include <BulletCollision/NarrowPhaseCollision/btPolyhedralContactClipping.h>
 
 #include "collision/detector.hpp"
 #include "collision/mesh_bvh.hpp"
 
 
 namespace millsim {
+
+const double kHullMargin = 0.002;  // of the bounding radius (docs/bullet.md)
+
 namespace {
 
 btTransform to_bt(const Vec3& x, const Mat3& R) {
@@ -17,6 +21,66 @@ btTransform to_bt(const Vec3& x, const Mat3& R) {
 }
 
 Vec3 from_bt(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+
+// The points of one triangle clipped against a hull (Bullet's clipFaceAgainstHull).
+struct ClipPoints final : btDiscreteCollisionDetectorInterface::Result {
+  std::vector<std::pair<Vec3, double>> points;  // on the triangle, world; depth > 0
+  void setShapeIdentifiersA(int, int) override {}
+  void setShapeIdentifiersB(int, int) override {}
+  void addContactPoint(const btVector3&, const btVector3& p, btScalar depth) override {
+    if (depth < 0) points.emplace_back(from_bt(p), -static_cast<double>(depth));
+  }
+};
+
+// Hull against one mesh part: every triangle near the hull is clipped against it
+// with the triangle's own normal as the separating axis (mesh walls are one-sided),
+// and each clipped polygon's points carry depth x polygon area / points, so that the
+// merged contact sits at the overlap's centre. Bullet's own convex-concave path keeps
+// four points for the whole part, which leaves a cube on a split floor lopsided.
+struct HullAgainstMesh final : btTriangleCallback {
+  const btConvexPolyhedron* hull = nullptr;
+  btTransform body;    // world
+  Mat3 Rm;             // mill frame -> world
+  Vec3 centre;         // m, world
+  double reach = 0;    // m, deepest overlap believed (a bounding radius)
+  const std::vector<Vec3>* normals = nullptr;  // mill frame, per triangle
+  int a = 0, b = 0;
+  std::vector<RawContact>* out = nullptr;
+  ClipPoints clip;
+  btVertexArray face, clipped;
+
+  void processTriangle(btVector3* tri, int, int index) override {
+    const Vec3 n = Rm * (*normals)[index];
+    const Vec3 v0 = Rm * from_bt(tri[0]);
+    if ((centre - v0).dot(n) <= 0) return;  // behind the wall
+    face.resize(0);
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 v = Rm * from_bt(tri[k]);
+      face.push_back(btVector3(v.x(), v.y(), v.z()));
+    }
+    clip.points.clear();
+    clipped.resize(0);
+    btPolyhedralContactClipping::clipFaceAgainstHull(btVector3(n.x(), n.y(), n.z()), *hull, body, face, clipped,
+                                                     -BT_LARGE_FLOAT, 0, clip);
+    if (clip.points.empty()) return;
+    Vec3 c = Vec3::Zero();
+    for (const auto& p : clip.points) c += p.first;
+    c /= static_cast<double>(clip.points.size());
+    double area = 0;  // of the penetrating polygon, a fan about its mean point
+    for (std::size_t k = 0; k < clip.points.size(); ++k) {
+      const Vec3& p = clip.points[k].first;
+      const Vec3& q = clip.points[(k + 1) % clip.points.size()].first;
+      area += 0.5 * (p - c).cross(q - c).norm();
+    }
+    if (!(area > 0)) area = 1e-12;
+    for (const auto& [p, depth] : clip.points) {
+      if (depth > reach) continue;
+      RawContact r{a, b, p, n, depth};
+      r.weight = depth * area / static_cast<double>(clip.points.size());
+      out->push_back(r);
+    }
+  }
+};
 
 class BulletDetector final : public CollisionDetector {
  public:
@@ -34,12 +98,27 @@ class BulletDetector final : public CollisionDetector {
     dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
     broadphase_ = std::make_unique<btDbvtBroadphase>();
     world_ = std::make_unique<btCollisionWorld>(dispatcher_.get(), broadphase_.get(), config_.get());
+    // Hulls: separating-axis test and clipping, against other hulls and against each
+    // mesh triangle (Bullet takes the triangle path only with SAT on).
+    world_->getDispatchInfo().m_enableSatConvex = true;
 
     for (int i = 0; i < m.body_count(); ++i) {
       const BodyModel& b = m.bodies[i];
       std::unique_ptr<btConvexShape> shape;
       if (b.shape == Shape::Sphere) {
         shape = std::make_unique<btSphereShape>(b.radius);
+      } else if (b.shape == Shape::Hull) {
+        auto hull = std::make_unique<btConvexHullShape>();
+        for (const Vec3& p : *b.hull) hull->addPoint(btVector3(p.x(), p.y(), p.z()), false);
+        hull->recalcLocalAabb();
+        // Faces and edges for Bullet's polyhedral clipping (SAT, then the contact face
+        // clipped against the other hull or triangle): a face resting on a face gets
+        // its corners, where GJK/EPA's perturbed points wander over it.
+        hull->initializePolyhedralFeatures();
+        // Bullet grows a hull by its margin (0.04 m by default, most of a lab ball):
+        // keep it a small fraction of the body so that the contact is the mesh's surface.
+        hull->setMargin(btScalar(kHullMargin * b.radius));
+        shape = std::move(hull);
       } else {
         shape = std::make_unique<btCylinderShape>(btVector3(b.radius, 0.5 * b.length, b.radius));
         shape->setMargin(btScalar(0.04 * b.radius));
@@ -47,7 +126,10 @@ class BulletDetector final : public CollisionDetector {
       auto obj = std::make_unique<btCollisionObject>();
       obj->setCollisionShape(shape.get());
       obj->setUserIndex(i);
-      world_->addCollisionObject(obj.get());
+      // A hull meets the mesh through HullAgainstMesh, not Bullet's pair.
+      const bool hull = b.shape == Shape::Hull;
+      world_->addCollisionObject(obj.get(), kBodies, hull ? kBodies : kBodies | kMesh);
+      if (hull) hulls_.push_back(i);
       shapes_.push_back(std::move(shape));
       objects_.push_back(std::move(obj));
     }
@@ -57,7 +139,7 @@ class BulletDetector final : public CollisionDetector {
       obj->setCollisionShape(meshes_.back()->shape());
       obj->setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT | btCollisionObject::CF_KINEMATIC_OBJECT);
       obj->setUserIndex(-1 - static_cast<int>(p));
-      world_->addCollisionObject(obj.get());
+      world_->addCollisionObject(obj.get(), kMesh, kBodies);
       mesh_objects_.push_back(std::move(obj));
     }
   }
@@ -97,9 +179,34 @@ class BulletDetector final : public CollisionDetector {
         out.push_back(RawContact{a, b, point, n, -static_cast<double>(pt.getDistance())});
       }
     }
+    for (const int i : hulls_) hull_against_mesh(m, s, i, Rm, out);
   }
 
  private:
+  static constexpr int kBodies = 1, kMesh = 2;  // broadphase groups
+
+  void hull_against_mesh(const MillModel& m, const MillState& s, int i, const Mat3& Rm, std::vector<RawContact>& out) {
+    const auto* shape = static_cast<const btConvexHullShape*>(shapes_[i].get());
+    HullAgainstMesh q;
+    q.hull = shape->getConvexPolyhedron();
+    q.body = objects_[i]->getWorldTransform();
+    q.Rm = Rm;
+    q.centre = s.x[i];
+    q.reach = m.bodies[i].radius;
+    q.a = i;
+    q.out = &out;
+    // The hull's box in the mill frame, where the BVH lives.
+    btTransform in_mill = to_bt(Vec3::Zero(), Rm.transpose()) * q.body;
+    btVector3 lo, hi;
+    shape->getAabb(in_mill, lo, hi);
+    for (std::size_t p = 0; p < meshes_.size(); ++p) {
+      q.b = -1 - static_cast<int>(p);
+      q.normals = &meshes_[p]->normals();
+      meshes_[p]->shape()->processAllTriangles(&q, lo, hi);
+    }
+  }
+
+  std::vector<int> hulls_;
   std::unique_ptr<btDefaultCollisionConfiguration> config_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btDbvtBroadphase> broadphase_;

@@ -29,9 +29,10 @@ void merge_contacts(std::vector<RawContact>& raw, double merge_cos, std::vector<
         if (used[k - i]) continue;
         if (mesh && raw[k].normal.dot(raw[seed].normal) < merge_cos) continue;
         used[k - i] = 1;
-        wsum += raw[k].depth;
-        p += raw[k].depth * raw[k].point;
-        n += raw[k].depth * raw[k].normal;
+        const double w = raw[k].weight > 0 ? raw[k].weight : raw[k].depth;
+        wsum += w;
+        p += w * raw[k].point;
+        n += w * raw[k].normal;
         dmax = std::max(dmax, raw[k].depth);
       }
       out.push_back(Contact{raw[i].a, raw[i].b, p / wsum, n.normalized(), dmax, {}});

@@ -11,7 +11,8 @@ namespace millsim {
 // normals are within the merge angle of the deepest one, so two triangles of
 // one face (or adjacent facets of the shell) act once, while a ball wedged
 // between a lifter face and the shell keeps two contacts.
-// Merged: depth = max, point and normal = depth-weighted means.
+// Merged: depth = max, point and normal = weighted means (weight: the depth, or
+// for a hull's clipped face polygon, depth x the polygon's area share).
 // Backends report the points of one pair next to each other (a Bullet manifold,
 // one sphere's query of one part), so runs of equal (a, b) are merged without sorting.
 void merge_contacts(std::vector<RawContact>& raw, double merge_cos, std::vector<Contact>& out);

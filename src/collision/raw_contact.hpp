@@ -11,6 +11,7 @@ struct RawContact {
   Vec3 point;          // m, world; on the mesh surface for mesh contacts
   Vec3 normal;         // unit, from b to a
   double depth = 0;    // m, > 0
+  double weight = 0;   // in the merge's means; 0: the depth (a face's clipped polygon: depth x area share)
 };
 
 }  // namespace millsim

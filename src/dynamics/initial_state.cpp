@@ -257,7 +257,7 @@ MillState initial_state(const MillModel& m) {
     // Uniform random attitudes from the seeded stream (not Eigen's std::rand).
     std::normal_distribution<double> gauss(0.0, 1.0);
     for (std::size_t i = 0; i < n; ++i)
-      if (m.bodies[i].shape == Shape::Sphere && !st.covers(static_cast<int>(i)))
+      if (m.bodies[i].shape != Shape::Cylinder && !st.covers(static_cast<int>(i)))
         s.q[i] = Quat(gauss(rng), gauss(rng), gauss(rng), gauss(rng)).normalized() * Quat(m.bodies[i].R_bp);
   }
   // The file's motion and attitudes as given; the integrator's frame is the principal one.

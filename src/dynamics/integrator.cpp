@@ -1,77 +1,73 @@
-// Stage 3: kick with this step's forces and moments, then drift.
-//   v <- v + dt (F/m + g),  x <- x + dt v                      (symplectic Euler)
-//   pi <- pi + dt R^T M,    free rotation of (pi, q) over dt    (kick, then drift)
-// The energy books take the work of the forces at the start-of-step velocities
-// (the ones the contact laws saw); the kinetic and potential energy of the step
-// differ from it by a closed form, booked here as the integrator's kick term:
-//   translation  dt^2/(2m) (|F|^2 - m^2 |g|^2)
-//   rotation     dt^2/2 M_b . I^-1 M_b  plus the free-rotation splitting's own change.
+// Stage 3: Bullet integrates. Its discrete world, with no constraints, is
+// semi-implicit (symplectic) Euler on the forces handed to it:
+//   v <- v + dt (F/m + g),   x <- x + dt v
+//   w <- w + dt I_w^-1 M (+ the implicit gyroscopic step, asymmetric bodies only),
+//   q <- exp(dt w) q
+// with I_w = R diag(I) R^T at the start of the step (docs/equations.md, Integration).
+// The energy books take the forces' work at the start-of-step velocities (the ones
+// the contact laws saw); the step's kinetic and potential energy differ from it by
+//   translation  dt^2/(2m) (|F|^2 - m^2 |g|^2)                      (closed form)
+//   rotation     dt^2/2 M . I_w^-1 M                                (closed form)
+//                + the free rotation's own change (gyroscopic step, attitude), measured
+// booked here as the integrator's kick term. For spheres the last line is zero.
 // Planar mode keeps the in-plane force and the z moment only (the constraint's reaction
-// takes the rest), and turns each body about the fixed world z axis, exactly:
-//   w_z <- w_z + dt M_z / I_zz,  q <- rot_z(dt w_z) q,  kick dt^2/2 M_z^2 / I_zz,
-// I_zz = e_z . I_world e_z, which a turn about z leaves unchanged.
-#include "dynamics/rigid_rotation.hpp"
+// takes the rest): w_z <- w_z + dt M_z / I_zz, kick dt^2/2 M_z^2 / I_zz,
+// I_zz = e_z . I_w e_z, which a turn about z leaves unchanged.
+#include "dynamics/bullet_world.hpp"
 #include "dynamics/stages.hpp"
 
 namespace millsim {
 namespace {
 
-double spin_energy(const Vec3& principal, const Vec3& pi) { return 0.5 * pi.dot(pi.cwiseQuotient(principal)); }
+double spin_energy(const BodyModel& b, const Quat& q, const Vec3& w) {
+  const Vec3 wp = q.conjugate() * w;
+  return 0.5 * wp.dot(b.principal.cwiseProduct(wp));
+}
 
 }  // namespace
 
-namespace {
-
-void integrate_planar(const MillModel& m, MillState& s, Workspace& ws) {
+void hand_forces_to_bullet(const MillModel& m, const MillState& s, Workspace& ws) {
   const double dt = m.dt;
   const double g2 = m.gravity.squaredNorm();
   double kick = 0;
   for (int i = 0; i < m.body_count(); ++i) {
     const BodyModel& b = m.bodies[i];
     Vec3 f = ws.f_n[i] + ws.f_t[i];
-    f.z() = 0;
-    const double torque_z = (ws.m_n[i] + ws.m_t[i] + ws.m_r[i]).z();
-    s.v[i] += dt * (f / b.mass + m.gravity);
-    s.v[i].z() = 0;
-    s.x[i] += dt * s.v[i];
+    const Vec3 torque = ws.m_n[i] + ws.m_t[i] + ws.m_r[i];
+    ws.world->force[i] = f;
+    ws.world->moment[i] = torque;
+    if (m.planar) f.z() = 0;
     kick += 0.5 * dt * dt * (f.squaredNorm() / b.mass - b.mass * g2);
-
-    const Vec3 ez_p = s.q[i].conjugate() * Vec3::UnitZ();  // world z in principal axes
-    const double izz = ez_p.dot(b.principal.cwiseProduct(ez_p));
-    const double wz = s.w[i].z() + dt * torque_z / izz;
-    kick += 0.5 * dt * dt * torque_z * torque_z / izz;
-    s.q[i] = (Quat(Eigen::AngleAxisd(dt * wz, Vec3::UnitZ())) * s.q[i]).normalized();
-    s.w[i] = Vec3(0, 0, wz);
+    if (m.planar) {
+      const Vec3 ez_p = s.q[i].conjugate() * Vec3::UnitZ();
+      const double izz = ez_p.dot(b.principal.cwiseProduct(ez_p));
+      kick += 0.5 * dt * dt * torque.z() * torque.z() / izz;
+      continue;
+    }
+    if (ws.isotropic[i]) {
+      kick += 0.5 * dt * dt * torque.squaredNorm() / b.principal.x();
+      continue;
+    }
+    const Vec3 mb = s.q[i].conjugate() * torque;  // principal frame
+    kick += 0.5 * dt * dt * mb.dot(mb.cwiseQuotient(b.principal));
+  }
+  // Asymmetric bodies: the spin energy right after the torque's kick, against which
+  // book_free_rotation() measures what the free rotation itself changed.
+  for (std::size_t k = 0; k < ws.asymmetric.size(); ++k) {
+    const int i = ws.asymmetric[k];
+    const BodyModel& b = m.bodies[i];
+    const Vec3 mb = s.q[i].conjugate() * (ws.m_n[i] + ws.m_t[i] + ws.m_r[i]);
+    const Vec3 wp = s.q[i].conjugate() * s.w[i] + dt * mb.cwiseQuotient(b.principal);
+    ws.spin_after_kick[k] = 0.5 * wp.dot(b.principal.cwiseProduct(wp));
   }
   ws.books.kick = kick;
 }
 
-}  // namespace
-
-void integrate(const MillModel& m, MillState& s, Workspace& ws) {
-  if (m.planar) return integrate_planar(m, s, ws);
-  const double dt = m.dt;
-  const double g2 = m.gravity.squaredNorm();
-  double kick = 0;
-  for (int i = 0; i < m.body_count(); ++i) {
-    const BodyModel& b = m.bodies[i];
-    const Vec3 f = ws.f_n[i] + ws.f_t[i];
-    const Vec3 torque = ws.m_n[i] + ws.m_t[i] + ws.m_r[i];
-    s.v[i] += dt * (f / b.mass + m.gravity);
-    s.x[i] += dt * s.v[i];
-    kick += 0.5 * dt * dt * (f.squaredNorm() / b.mass - b.mass * g2);
-
-    const Mat3 R = s.q[i].toRotationMatrix();
-    Vec3 pi = b.principal.cwiseProduct(R.transpose() * s.w[i]);
-    const Vec3 mb = R.transpose() * torque;
-    kick += 0.5 * dt * dt * mb.dot(mb.cwiseQuotient(b.principal));
-    pi += dt * mb;
-    const double spin_before = spin_energy(b.principal, pi);
-    free_rotation(b.principal, dt, pi, s.q[i]);
-    kick += spin_energy(b.principal, pi) - spin_before;  // 0 for spheres; bounded for the splitting
-    s.w[i] = s.q[i].toRotationMatrix() * pi.cwiseQuotient(b.principal);
+void book_free_rotation(const MillModel& m, const MillState& s, Workspace& ws) {
+  for (std::size_t k = 0; k < ws.asymmetric.size(); ++k) {
+    const int i = ws.asymmetric[k];
+    ws.books.kick += spin_energy(m.bodies[i], s.q[i], s.w[i]) - ws.spin_after_kick[k];
   }
-  ws.books.kick = kick;
 }
 
 }  // namespace millsim

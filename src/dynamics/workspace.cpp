@@ -2,7 +2,8 @@
 
 namespace millsim {
 
-Workspace::Workspace(const MillModel& m) : detector(make_detector(m)) {
+Workspace::Workspace(const MillModel& m)
+    : world(std::make_unique<BulletWorld>(m)), detector(make_detector(m)) {
   const std::size_t n = m.bodies.size();
   next_history.resize(n);
   f_n.assign(n, Vec3::Zero());
@@ -10,6 +11,12 @@ Workspace::Workspace(const MillModel& m) : detector(make_detector(m)) {
   parts.resize(m.parts.size());
   power.assign(n, 0.0);
   for (const auto& b : m.bodies) hot.push_back(BodyHot{b.mass, b.radius, b.rolling_inertia, b.material});
+  for (int i = 0; i < m.body_count(); ++i) {
+    const Vec3& p = m.bodies[i].principal;
+    isotropic.push_back(p.maxCoeff() - p.minCoeff() <= 1e-12 * p.maxCoeff());
+    if (!isotropic.back() && !m.planar) asymmetric.push_back(i);
+  }
+  spin_after_kick.assign(asymmetric.size(), 0.0);
 }
 
 }  // namespace millsim

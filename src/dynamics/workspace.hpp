@@ -1,12 +1,14 @@
 #pragma once
-// Scratch that the step needs but that is not part of the state: the collision
-// backend (it caches Bullet objects built from the model), per-body force
+// Scratch that the step needs but that is not part of the state: the Bullet
+// world that integrates the bodies, the collision backend (it caches Bullet
+// objects built from the model), per-body force
 // accumulators split by sub-model (the energy books need each part's work),
 // and stage timings for the benchmark.
 #include <memory>
 #include <vector>
 
 #include "collision/detector.hpp"
+#include "dynamics/bullet_world.hpp"
 
 namespace millsim {
 
@@ -17,6 +19,7 @@ struct StageTimes {
 struct Workspace {
   explicit Workspace(const MillModel& m);
 
+  std::unique_ptr<BulletWorld> world;
   std::unique_ptr<CollisionDetector> detector;
 
   // What the force stage reads of each body, packed (the full BodyModel is cold).
@@ -58,6 +61,11 @@ struct Workspace {
     double kick = 0;                    // J, the integrator's own second-order kinetic term
   };
   StepBooks books;
+  // Bodies with a gyroscopic term (unequal principal moments, not planar), and each
+  // one's spin energy after this step's torque kick (integrator.cpp).
+  std::vector<int> asymmetric;
+  std::vector<char> isotropic;  // per body: equal principal moments (a sphere)
+  std::vector<double> spin_after_kick;
   StageTimes times;
 };
 

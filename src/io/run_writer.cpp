@@ -77,7 +77,7 @@ struct RunWriter::Impl final : InstrumentSink {
     std::vector<double> mass, inertia, radius, length, instrumented;
     for (const auto& b : m.bodies) {
       names.push_back(b.name.empty() ? "charge" : b.name);
-      shapes.push_back(b.shape == Shape::Sphere ? "sphere" : "cylinder");
+      shapes.push_back(b.shape == Shape::Sphere ? "sphere" : b.shape == Shape::Cylinder ? "cylinder" : "hull");
       materials.push_back(m.materials[b.material]);
       mass.push_back(b.mass);
       radius.push_back(b.radius);

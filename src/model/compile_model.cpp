@@ -52,9 +52,11 @@ void compile_model(MillModel& m, const StepChoice& choice) {
     if (!(b.mass > 0)) throw InputError(key + ".mass: must be > 0");
     if (!(b.radius > 0)) throw InputError(key + ".diameter: must be > 0");
     if (b.shape == Shape::Cylinder && !(b.length > 0)) throw InputError(key + ".length: must be > 0");
+    if (b.shape == Shape::Hull && m.backend != CollisionBackend::Bullet)
+      throw InputError(key + ".shape: a hull needs Bullet's narrowphase (simulation.collision = \"bullet\" or \"auto\")");
     principal_axes(b, key);
     if (m.mill_radius > 0 && (b.bounding_radius() >= 0.5 * m.mill_radius ||
-                              (m.mill_length > 0 && (b.shape == Shape::Sphere ? 2 * b.radius : b.length) >= m.mill_length)))
+                              (m.mill_length > 0 && (b.shape == Shape::Cylinder ? b.length : 2 * b.radius) >= m.mill_length)))
       throw InputError(key + ": the body (bounding diameter " + fmt(2 * b.bounding_radius()) +
                        " m) is too large for the mill (radius " + fmt(m.mill_radius) + " m, length " +
                        fmt(m.mill_length) + " m)");

@@ -19,6 +19,9 @@
 namespace millsim {
 
 enum class CollisionBackend { Analytic, Bullet };
+// How an asymmetric body turns: the symmetric splitting of the free rigid body
+// (energy and |L| kept), or Bullet's implicit gyroscopic step (first-order loss).
+enum class GyroscopicStep { Splitting, BulletImplicit };
 
 enum class ChargeOutput { Full, None };
 enum class OutputPrecision { Float64, Float32 };
@@ -69,6 +72,7 @@ struct MillModel {
   // the constraint a 2D DEM such as CORSim imposes (docs/equations.md, Planar mode).
   bool planar = false;
   CollisionBackend backend = CollisionBackend::Analytic;
+  GyroscopicStep gyroscopic = GyroscopicStep::Splitting;
 
   std::string scene_path;          // where the scene came from ("" if built in code)
   std::string resolved_scene;      // TOML text with every default and override filled in

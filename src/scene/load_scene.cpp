@@ -13,6 +13,8 @@
 #include "contact/contact_law.hpp"
 #include "contact/registry.hpp"
 #include "core/error.hpp"
+#include "geometry/mesh_inertia.hpp"
+#include "geometry/mesh_loader.hpp"
 #include "model/compile_model.hpp"
 #include "scene/mill_parts.hpp"
 #include "scene/start_file.hpp"
@@ -35,16 +37,44 @@ Shape read_shape(const TableReader& t) {
   const std::string s = t.string("shape", "sphere");
   if (s == "sphere") return Shape::Sphere;
   if (s == "cylinder") return Shape::Cylinder;
-  t.fail("shape", "must be \"sphere\" or \"cylinder\" (got \"" + s + "\")");
+  if (s == "hull") return Shape::Hull;
+  t.fail("shape", "must be \"sphere\", \"cylinder\" or \"hull\" (got \"" + s + "\")");
 }
 
-BodyModel read_body(const TableReader& t, Materials& mats) {
+// shape = "hull": the convex hull of a mesh file's vertices, at uniform density.
+void read_hull(const TableReader& t, const std::filesystem::path& base, const std::string& source, BodyModel& b) {
+  const std::filesystem::path file = t.string("mesh");
+  const std::string full = (file.is_absolute() ? file : base / file).string();
+  const std::string what = source + ": " + t.path("mesh");
+  if (!std::filesystem::is_regular_file(full)) t.fail("mesh", "cannot open " + full);
+  const TriangleMesh mesh = load_mesh(full, t.positive("scale", 1.0), what);
+  const MeshMass mm = mesh_mass(mesh, what);
+  auto points = std::make_shared<std::vector<Vec3>>();
+  double r = 0;
+  for (const Vec3& v : mesh.vertices) {
+    points->push_back(v - mm.centroid);
+    r = std::max(r, points->back().norm());
+  }
+  b.hull = std::move(points);
+  b.hull_mesh = full;
+  b.hull_volume = mm.volume;
+  b.radius = r;
+  b.inertia = mm.inertia * (b.mass / mm.volume);
+}
+
+BodyModel read_body(const TableReader& t, Materials& mats, const std::filesystem::path& base, const std::string& source) {
   BodyModel b;
   b.shape = read_shape(t);
-  b.radius = 0.5 * t.positive("diameter");
-  if (b.shape == Shape::Cylinder) b.length = t.positive("length");
   b.mass = t.positive("mass");
-  b.inertia = t.has("inertia") ? t.mat3("inertia") : solid_inertia(b.shape, b.mass, b.radius, b.length);
+  if (b.shape == Shape::Hull) {
+    if (t.has("diameter")) t.fail("diameter", "a hull's size is its mesh's (scale it with scale)");
+    read_hull(t, base, source, b);
+  } else {
+    b.radius = 0.5 * t.positive("diameter");
+  }
+  if (b.shape == Shape::Cylinder) b.length = t.positive("length");
+  if (t.has("inertia")) b.inertia = t.mat3("inertia");
+  else if (b.shape != Shape::Hull) b.inertia = solid_inertia(b.shape, b.mass, b.radius, b.length);
   b.material = mats.index(t.string("material"));
   return b;
 }
@@ -142,6 +172,9 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   if (m.threads != 1) sim.fail("threads", "only 1 is supported in this version");
   m.gravity = sim.vec3("gravity", Vec3(0, -9.81, 0));
   m.planar = sim.boolean("planar", false);
+  const std::string gyro = sim.string("gyroscopic", "splitting");
+  if (gyro != "splitting" && gyro != "bullet") sim.fail("gyroscopic", "must be \"splitting\" or \"bullet\"");
+  m.gyroscopic = gyro == "bullet" ? GyroscopicStep::BulletImplicit : GyroscopicStep::Splitting;
   if (m.planar && m.gravity.z() != 0)
     sim.fail("planar", "needs gravity in the x-y plane (simulation.gravity[2] = 0): z is held fixed");
   const std::string backend = sim.string("collision", "auto");
@@ -236,7 +269,7 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
 
   const TableReader charge = top.table("charge");
   if (charge.has("shape") || charge.has("count") || charge.has("fill_fraction")) {
-    BodyModel b = read_body(charge, mats);
+    BodyModel b = read_body(charge, mats, base, ctx.source);
     const bool has_count = charge.has("count"), has_fill = charge.has("fill_fraction");
     if (has_count == has_fill) charge.fail("count", "give exactly one of count and fill_fraction");
     int count = 0;
@@ -246,8 +279,7 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
       // Before anything is allocated: a count the mill cannot hold at the densest
       // packing is a typo, not a run (10 million balls once took 5 GB to find out).
       if (m.mill_radius > 0 && m.mill_length > 0) {
-        const double vbody = b.shape == Shape::Sphere ? 4.0 / 3.0 * M_PI * std::pow(b.radius, 3)
-                                                      : M_PI * b.radius * b.radius * b.length;
+        const double vbody = b.volume();
         const double room = 0.7405 * M_PI * m.mill_radius * m.mill_radius * m.mill_length / vbody;
         if (static_cast<double>(c) > room)
           charge.fail("count", std::to_string(c) + " bodies do not fit in the mill (room for at most " +
@@ -265,8 +297,7 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
         n = J * m.mill_radius * m.mill_radius * packing / (b.radius * b.radius);
       } else {
         const double packing = charge.in_range("packing", 0.1, 0.74, 0.6);
-        const double vbody = b.shape == Shape::Sphere ? 4.0 / 3.0 * M_PI * std::pow(b.radius, 3)
-                                                      : M_PI * b.radius * b.radius * b.length;
+        const double vbody = b.volume();
         n = J * M_PI * m.mill_radius * m.mill_radius * m.mill_length * packing / vbody;
       }
       // The limit of charge.count, checked before the int conversion and before anything
@@ -294,7 +325,7 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
     }
   }
   for (const TableReader& t : top.tables("instrumented")) {
-    BodyModel b = read_body(t, mats);
+    BodyModel b = read_body(t, mats, base, ctx.source);
     b.name = t.string("name");
     for (const auto& other : m.bodies)
       if (other.instrumented && other.name == b.name)
@@ -373,6 +404,9 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   }
 
   m.backend = backend == "bullet" ? CollisionBackend::Bullet : CollisionBackend::Analytic;
+  // Hulls have no closed-form contact: "auto" hands them to Bullet's narrowphase.
+  for (const BodyModel& b : m.bodies)
+    if (b.shape == Shape::Hull && backend == "auto") m.backend = CollisionBackend::Bullet;
 
   // Read here (with its defaults written back) so that the run file's resolved
   // scene says how the run is filmed; the renderer reads it from there.

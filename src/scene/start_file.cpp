@@ -67,7 +67,7 @@ bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::a
 
 // Run-file body k against the scene's body; names the first thing that differs.
 void check_body(const RunStart& r, std::size_t k, const BodyModel& b, const std::string& scene_name) {
-  const std::string shape = b.shape == Shape::Sphere ? "sphere" : "cylinder";
+  const std::string shape = b.shape == Shape::Sphere ? "sphere" : b.shape == Shape::Cylinder ? "cylinder" : "hull";
   const bool ok = r.shape[k] == shape && same(r.radius[k], b.radius) && (shape != "cylinder" || same(r.length[k], b.length));
   if (!ok)
     throw InputError(r.state.where(k) + ": " + describe(r.shape[k], r.radius[k], r.length[k]) + ", the scene's " +

@@ -1,0 +1,348 @@
+#include "dynamics/bullet_world.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+
+#include "collision/mesh_bvh.hpp"
+#include "dynamics/rigid_rotation.hpp"
+#include <stdexcept>
+
+namespace millsim {
+namespace {
+
+btVector3 bt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
+Vec3 eig(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+btQuaternion bt(const Quat& q) { return btQuaternion(q.x(), q.y(), q.z(), q.w()); }
+
+// What the contact layer hands the bodies for one tick, and where the tick's
+// result goes: read and written inside Bullet's own passes over the bodies, so
+// that each 1.3 kB btRigidBody is visited twice a tick rather than five times.
+struct TickIo {
+  const Vec3* force = nullptr;   // N, world, per body
+  const Vec3* moment = nullptr;  // N m, world, per body
+  MillState* state = nullptr;
+  const std::vector<btVector3>* weight = nullptr;  // N, mass times gravity, per body
+  const std::vector<Vec3>* principal = nullptr;    // kg m^2, per body
+  std::vector<char> split;  // per body: asymmetric, turned by the splitting
+  bool planar = false;
+};
+
+// Planar: the body turns about world z at dw_z/dt = M_z / I_zz. Bullet's step adds
+// dt I_w^-1 T, so hand it T = I_w e_z M_z / I_zz, whose response is along z alone.
+btVector3 planar_torque(const btRigidBody& b, const Vec3& principal, double mz) {
+  const btMatrix3x3& R = b.getWorldTransform().getBasis();
+  const Vec3 ez_p = eig(R.transpose() * btVector3(0, 0, 1));
+  const Vec3 iez_p = principal.cwiseProduct(ez_p);
+  return R * bt(Vec3(iez_p * (mz / ez_p.dot(iez_p))));
+}
+
+// With no constraints and no manifolds, the only job Bullet's discrete world gives
+// its solver is the velocity update from the applied forces. The sequential-impulse
+// solver does it through its solver-body pool (setup, writeback); this one calls
+// Bullet's own routines directly, body by body (docs/bullet.md):
+//   btRigidBody::applyCentralForce, applyTorque          (the contact layer's loads, the weight)
+//   btRigidBody::computeGyroscopicImpulseImplicit_Body  (gyroscopic = "bullet" only)
+//   btRigidBody::integrateVelocities                    (v += dt F/m, w += dt I_w^-1 M)
+class VelocityUpdate final : public btConstraintSolver {
+ public:
+  const TickIo* io = nullptr;
+
+  btScalar solveGroup(btCollisionObject** bodies, int n, btPersistentManifold**, int, btTypedConstraint**, int,
+                      const btContactSolverInfo& info, btIDebugDraw*, btDispatcher*) override {
+    const btScalar dt = info.m_timeStep;
+    for (int i = 0; i < n; ++i) {
+      btRigidBody& b = *static_cast<btRigidBody*>(bodies[i]);
+      b.clearForces();
+      b.applyCentralForce(bt(io->force[i]) + (*io->weight)[i]);
+      b.applyTorque(io->planar ? planar_torque(b, (*io->principal)[i], io->moment[i].z()) : bt(io->moment[i]));
+      if (b.getFlags() & BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY) {
+        const btVector3 gyro = b.computeGyroscopicImpulseImplicit_Body(dt);
+        b.integrateVelocities(dt);
+        b.setAngularVelocity(b.getAngularVelocity() + gyro);
+      } else {
+        b.integrateVelocities(dt);
+      }
+    }
+    return 0;
+  }
+  void reset() override {}
+  btConstraintSolverType getSolverType() const override { return BT_SEQUENTIAL_IMPULSE_SOLVER; }
+};
+
+// The world with every stage that would touch contacts switched off: the
+// project's detector owns the pairs (no broadphase, no AABB updates, no
+// manifolds, no islands); the solver only updates velocities (VelocityUpdate).
+class MillDynamicsWorld final : public btDiscreteDynamicsWorld {
+ public:
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+  std::vector<btCollisionObject*> dynamic;  // the bodies, in body order
+  const TickIo* io = nullptr;
+
+  void updateAabbs() override {}
+  void computeOverlappingPairs() override {}
+  void performDiscreteCollisionDetection() override {}
+  void applyGravity() override {}  // the weight is part of each tick's applied force
+
+ protected:
+  void predictUnconstraintMotion(btScalar) override {}  // only feeds CCD and predictive contacts
+  void createPredictiveContacts(btScalar) override {}
+  void calculateSimulationIslands() override {}
+  void updateActivationState(btScalar) override {}  // bodies never sleep
+  void solveConstraints(btContactSolverInfo& info) override {
+    if (dynamic.empty()) return;
+    getConstraintSolver()->solveGroup(dynamic.data(), static_cast<int>(dynamic.size()), nullptr, 0, nullptr, 0, info,
+                                      nullptr, getDispatcher());
+  }
+  // Bullet's x += dt v, q <- exp(dt w) q (predictIntegratedTransform, proceedToTransform)
+  // for the balls; an asymmetric body's attitude follows the free rigid body's flow
+  // instead (rigid_rotation.hpp), which keeps energy and |L| where Bullet's implicit
+  // gyroscopic step loses them at first order in dt (docs/bullet.md). Each body's
+  // new state is copied out to the MillState while it is in cache.
+  void integrateTransforms(btScalar dt) override {
+    MillState& s = *io->state;
+    const std::vector<Vec3>& principal = *io->principal;
+    for (std::size_t i = 0; i < dynamic.size(); ++i) {
+      btRigidBody& b = *static_cast<btRigidBody*>(dynamic[i]);
+      if (io->split[i]) {
+        const btTransform& t = b.getCenterOfMassTransform();
+        btQuaternion bq;
+        t.getBasis().getRotation(bq);
+        Quat q(bq.w(), bq.x(), bq.y(), bq.z());
+        Vec3 pi = principal[i].cwiseProduct(eig(t.getBasis().transpose() * b.getAngularVelocity()));
+        free_rotation(principal[i], dt, pi, q);
+        const btVector3 x = t.getOrigin() + b.getLinearVelocity() * dt;
+        b.proceedToTransform(btTransform(bt(q), x));
+        b.setAngularVelocity(bt(Vec3(q * pi.cwiseQuotient(principal[i]))));
+      } else {
+        btTransform next;
+        b.predictIntegratedTransform(dt, next);
+        b.proceedToTransform(next);
+      }
+      const btTransform& t = b.getCenterOfMassTransform();
+      s.x[i] = eig(t.getOrigin());
+      btQuaternion q;
+      t.getBasis().getRotation(q);
+      s.q[i] = Quat(q.w(), q.x(), q.y(), q.z());
+      s.v[i] = eig(b.getLinearVelocity());
+      s.w[i] = eig(b.getAngularVelocity());
+      if (io->planar && (s.w[i].x() != 0 || s.w[i].y() != 0)) {
+        s.w[i].x() = s.w[i].y() = 0;  // rounding in I_w^-1 T, not motion
+        b.setAngularVelocity(bt(s.w[i]));
+      }
+    }
+  }
+};
+
+// The drive's pose of the mill at the world's current time; Bullet reads it once a
+// tick (saveKinematicState) and differences it into the part's velocity, which the
+// pre-tick then replaces by the drive's exact speed.
+class DriveMotionState final : public btMotionState {
+ public:
+  DriveMotionState(const DriveModel& d, const double& t) : drive_(d), time_(t) {}
+  void getWorldTransform(btTransform& out) const override {
+    out.setIdentity();
+    out.setRotation(btQuaternion(btVector3(0, 0, 1), drive_.angle_at(time_)));
+  }
+  void setWorldTransform(const btTransform&) override {}
+
+ private:
+  const DriveModel& drive_;
+  const double& time_;
+};
+
+// The bodies side by side in one aligned block (a btRigidBody is 1.3 kB): every
+// pass of a tick walks them in order, which a heap of scattered bodies defeats.
+class BodyBlock {
+ public:
+  BodyBlock() = default;
+  BodyBlock(const BodyBlock&) = delete;
+  BodyBlock& operator=(const BodyBlock&) = delete;
+  ~BodyBlock() {
+    for (std::size_t i = 0; i < n_; ++i) data_[i].~btRigidBody();
+    btAlignedFree(data_);
+  }
+  void reserve(std::size_t cap) {
+    data_ = static_cast<btRigidBody*>(btAlignedAlloc(static_cast<int>(sizeof(btRigidBody) * std::max<std::size_t>(cap, 1)), 64));
+    cap_ = cap;
+  }
+  btRigidBody* emplace(const btRigidBody::btRigidBodyConstructionInfo& info) {
+    if (n_ == cap_) throw std::logic_error("BodyBlock: more bodies than reserved");
+    return new (data_ + n_++) btRigidBody(info);
+  }
+  btRigidBody* operator[](std::size_t i) const { return data_ + i; }
+  std::size_t size() const { return n_; }
+
+ private:
+  btRigidBody* data_ = nullptr;
+  std::size_t n_ = 0, cap_ = 0;
+};
+
+bool isotropic(const Vec3& p) { return p.maxCoeff() - p.minCoeff() <= 1e-12 * p.maxCoeff(); }
+
+}  // namespace
+
+struct BulletWorld::Impl {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  VelocityUpdate solver;
+  MillDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  BodyBlock bodies;
+  std::vector<std::unique_ptr<MeshBvh>> meshes;
+  std::vector<std::unique_ptr<DriveMotionState>> motions;
+  std::vector<std::unique_ptr<btRigidBody>> parts;
+  std::vector<Vec3> principal;
+  std::vector<btVector3> weight;  // N, mass times the world's gravity
+  TickIo io;
+  // The state as the last tick wrote it: a tick hands Bullet only the bodies whose
+  // state someone else changed since (a test, a start file), so a plain run never
+  // round-trips an attitude through a quaternion.
+  std::vector<Vec3> last_x, last_v, last_w;
+  std::vector<Quat> last_q;
+  double time = 0;
+  double omega = 0;
+  PreTick pre = nullptr;
+  void* user = nullptr;
+
+  static void on_pre_tick(btDynamicsWorld* w, btScalar) {
+    auto* self = static_cast<Impl*>(w->getWorldUserInfo());
+    // saveKinematicState has just set each part's velocity from two poses; the
+    // liner moves at the drive's speed of this instant.
+    for (auto& p : self->parts) {
+      p->setAngularVelocity(btVector3(0, 0, self->omega));
+      p->setLinearVelocity(btVector3(0, 0, 0));
+    }
+    if (self->pre) self->pre(self->user);
+  }
+};
+
+BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>()) {
+  Impl& w = *impl_;
+  w.world.setGravity(bt(m.gravity));
+  w.world.setWorldUserInfo(&w);
+  w.world.setInternalTickCallback(&Impl::on_pre_tick, &w, true);
+  w.world.io = &w.io;
+  w.solver.io = &w.io;
+  w.bodies.reserve(m.bodies.size());
+  for (const BodyModel& b : m.bodies) {
+    // The body frame in Bullet is the principal frame, so its inertia is diagonal.
+    std::unique_ptr<btCollisionShape> shape;
+    if (b.shape == Shape::Sphere) {
+      shape = std::make_unique<btSphereShape>(b.radius);
+    } else if (b.shape == Shape::Hull) {
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const Vec3& p : *b.hull) {
+        const Vec3 pp = b.R_bp.transpose() * p;  // principal frame
+        hull->addPoint(btVector3(pp.x(), pp.y(), pp.z()), false);
+      }
+      hull->recalcLocalAabb();
+      shape = std::move(hull);
+    } else {
+      auto cyl = std::make_unique<btCylinderShape>(btVector3(b.radius, 0.5 * b.length, b.radius));
+      auto compound = std::make_unique<btCompoundShape>(false, 1);
+      const Mat3 Rpb = b.R_bp.transpose();  // body frame -> principal frame
+      btTransform child;
+      child.setIdentity();
+      child.setBasis(btMatrix3x3(Rpb(0, 0), Rpb(0, 1), Rpb(0, 2), Rpb(1, 0), Rpb(1, 1), Rpb(1, 2), Rpb(2, 0),
+                                 Rpb(2, 1), Rpb(2, 2)));
+      compound->addChildShape(child, cyl.get());
+      w.shapes.push_back(std::move(cyl));
+      shape = std::move(compound);
+    }
+    btRigidBody::btRigidBodyConstructionInfo info(b.mass, nullptr, shape.get(), bt(b.principal));
+    info.m_friction = info.m_rollingFriction = info.m_spinningFriction = info.m_restitution = 0;
+    btRigidBody* body = w.bodies.emplace(info);
+    body->setActivationState(DISABLE_DEACTIVATION);
+    body->setSleepingThresholds(0, 0);
+    body->setUserIndex(static_cast<int>(w.bodies.size()) - 1);
+    // Only an asymmetric body has a gyroscopic term; in planar mode the constraint
+    // takes it (each body turns about the world z axis only).
+    const bool gyroscopic = !m.planar && !isotropic(b.principal);
+    const bool bullet_gyro = gyroscopic && m.gyroscopic == GyroscopicStep::BulletImplicit;
+    body->setFlags(bullet_gyro ? BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY : 0);
+    if (m.planar) body->setLinearFactor(btVector3(1, 1, 0));
+    // Group and mask 0: the broadphase never pairs a body; the project's detector does.
+    w.world.addRigidBody(body, 0, 0);
+    w.world.dynamic.push_back(body);
+    w.io.split.push_back(gyroscopic && !bullet_gyro);
+    w.principal.push_back(b.principal);
+    w.weight.push_back(bt(b.mass * m.gravity));
+    w.shapes.push_back(std::move(shape));
+  }
+  w.io.weight = &w.weight;
+  w.io.principal = &w.principal;
+  w.io.planar = m.planar;
+  force.assign(m.bodies.size(), Vec3::Zero());
+  moment = force;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  w.last_x.assign(m.bodies.size(), Vec3::Constant(nan));
+  w.last_v = w.last_w = w.last_x;
+  w.last_q.assign(m.bodies.size(), Quat(nan, nan, nan, nan));
+  for (std::size_t p = 0; p < m.parts.size(); ++p) {
+    w.meshes.push_back(std::make_unique<MeshBvh>(m.parts[p].mesh));
+    w.motions.push_back(std::make_unique<DriveMotionState>(m.drive, w.time));
+    btRigidBody::btRigidBodyConstructionInfo info(0, w.motions.back().get(), w.meshes.back()->shape());
+    auto part = std::make_unique<btRigidBody>(info);
+    part->setCollisionFlags(part->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    part->setActivationState(DISABLE_DEACTIVATION);
+    part->setUserIndex(-1 - static_cast<int>(p));
+    w.world.addRigidBody(part.get(), 0, 0);
+    w.parts.push_back(std::move(part));
+  }
+}
+
+BulletWorld::~BulletWorld() {
+  for (std::size_t i = 0; i < impl_->bodies.size(); ++i) impl_->world.removeRigidBody(impl_->bodies[i]);
+  for (auto& p : impl_->parts) impl_->world.removeRigidBody(p.get());
+}
+
+void BulletWorld::tick(const MillModel& m, MillState& s, PreTick pre_tick, void* user) {
+  Impl& w = *impl_;
+  w.time = s.time;
+  w.omega = m.drive.omega_at(s.time);
+  for (std::size_t i = 0; i < w.bodies.size(); ++i) {
+    const bool same_pose = s.x[i] == w.last_x[i] && s.q[i].coeffs() == w.last_q[i].coeffs();
+    if (same_pose && s.v[i] == w.last_v[i] && s.w[i] == w.last_w[i]) continue;
+    btRigidBody& b = *w.bodies[i];
+    if (!same_pose) b.setCenterOfMassTransform(btTransform(bt(s.q[i]), bt(s.x[i])));
+    b.setLinearVelocity(bt(s.v[i]));
+    b.setAngularVelocity(bt(s.w[i]));
+  }
+  w.pre = pre_tick;
+  w.user = user;
+  w.io.force = force.data();
+  w.io.moment = moment.data();
+  w.io.state = &s;
+  w.world.stepSimulation(m.dt, 0);  // one internal tick of exactly dt
+  w.pre = nullptr;
+  w.last_x = s.x;
+  w.last_v = s.v;
+  w.last_q = s.q;
+  w.last_w = s.w;
+}
+
+void BulletWorld::serialize(const std::string& path) const {
+  btDefaultSerializer ser;
+  impl_->world.serialize(&ser);
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw std::runtime_error(path + ": cannot write the Bullet snapshot");
+  const bool ok = std::fwrite(ser.getBufferPointer(), 1, ser.getCurrentBufferSize(), f) ==
+                  static_cast<std::size_t>(ser.getCurrentBufferSize());
+  if (std::fclose(f) != 0 || !ok) {
+    std::filesystem::remove(tmp);
+    throw std::runtime_error(path + ": cannot write the Bullet snapshot");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+btDiscreteDynamicsWorld& BulletWorld::world() { return impl_->world; }
+btRigidBody& BulletWorld::body(int i) { return *impl_->bodies[i]; }
+btRigidBody& BulletWorld::part(int p) { return *impl_->parts[p]; }
+int BulletWorld::body_count() const { return static_cast<int>(impl_->bodies.size()); }
+
+}  // namespace millsim
