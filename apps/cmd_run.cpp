@@ -30,6 +30,7 @@ struct RunArgs {
   std::string duration, seed;
   std::vector<std::string> sets;
   std::string restart;
+  std::string bullet_world;  // also write the final Bullet world here (.bullet)
   bool quiet = false;
   bool force = false;
 };
@@ -117,6 +118,7 @@ int run(const RunArgs& a) {
     throw InputError(a.scene + ": " + r.failed + "; no output written");
   }
   writer.finish(m, s, r);
+  if (!a.bullet_world.empty()) ws.world->serialize(a.bullet_world);
   const std::string xmf = io::default_xdmf_path(a.out);
   try {
     // Capped so a long run's .xmf stays small; export-xdmf --every 1 writes every sample.
@@ -176,6 +178,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--set", args->sets, "Override any scene key: --set contact.alpha=0.5 (repeatable)");
   cmd->add_option("--restart", args->restart,
                   "Start every body from this run file's last output sample (docs/scene-format.md, Starting from a file)");
+  cmd->add_option("--bullet-world", args->bullet_world,
+                  "Also write the final Bullet world (bodies, shapes, kinematic mill parts) as a .bullet file");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress output");
   cmd->add_flag("--force", args->force, "Run even when the estimate exceeds the machine's memory, disk or 30 days");
   cmd->callback([args] {

@@ -19,6 +19,7 @@
 
 #include "core/error.hpp"
 #include "dynamics/energy.hpp"
+#include "dynamics/initial_state.hpp"
 #include "fixtures.hpp"
 #include "geometry/mesh_inertia.hpp"
 #include "geometry/stl_writer.hpp"
@@ -285,3 +286,22 @@ TEST_F(HullScene, AHullIsRefusedWithTheAnalyticBackendOrADiameter) {
 
 }  // namespace
 }  // namespace millsim::test
+namespace millsim::test {
+TEST(HullDebug, Fragments) {
+  if (!getenv("HULL_DEBUG")) GTEST_SKIP();
+  MillModel m = load_scene(std::string(MILLSIM_SOURCE_DIR) + "/scenes/lab-3d-fragments.toml", {"simulation.settle_time=0.3"});
+  MillState s = initial_state(m);
+  Workspace ws(m);
+  for (int k = 0; k < 1500; ++k) {
+    step(m, s, ws);
+    double worst = 0; const Contact* wc = nullptr;
+    for (const auto& c : s.contacts) if (c.delta > worst) { worst = c.delta; wc = &c; }
+    if (k % 100 == 0 || worst > 0.005) {
+      std::printf("k %d contacts %zu raw %zu worst %.4g", k, s.contacts.size(), ws.raw.size(), worst);
+      if (wc) std::printf(" a %d b %d n %.3f %.3f %.3f x %.3f %.3f %.3f", wc->a, wc->b, wc->normal.x(), wc->normal.y(), wc->normal.z(), s.x[wc->a].x(), s.x[wc->a].y(), s.x[wc->a].z());
+      std::printf("\n");
+      if (worst > 0.005) break;
+    }
+  }
+}
+}

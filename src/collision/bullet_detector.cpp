@@ -3,6 +3,7 @@
 // mill mesh. Only collision detection is used; Bullet's solver never runs.
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+#include <BulletCollision/CollisionShapes/btConvexPolyhedron.h>
 #include <BulletCollision/NarrowPhaseCollision/btPolyhedralContactClipping.h>
 
 #include "collision/detector.hpp"
@@ -44,15 +45,34 @@ struct HullAgainstMesh final : btTriangleCallback {
   Vec3 centre;         // m, world
   double reach = 0;    // m, deepest overlap believed (a bounding radius)
   const std::vector<Vec3>* normals = nullptr;  // mill frame, per triangle
+  const std::vector<Vec3>* points = nullptr;   // the hull's vertices, body frame about the centre
+  Mat3 R;                                      // body frame -> world
   int a = 0, b = 0;
   std::vector<RawContact>* out = nullptr;
   ClipPoints clip;
   btVertexArray face, clipped;
 
+  // Clipping keeps what lies behind the reference face and its neighbours' planes;
+  // a point is a contact only if it is inside the whole hull (a lifter's side face
+  // seen from a hull resting on the lifter's top is not).
+  bool inside(const Vec3& p) const {
+    const Vec3 local = R.transpose() * (p - centre);
+    for (int f = 0; f < hull->m_faces.size(); ++f) {
+      const btScalar* pl = hull->m_faces[f].m_plane;
+      if (pl[0] * local.x() + pl[1] * local.y() + pl[2] * local.z() + pl[3] > 1e-9) return false;
+    }
+    return true;
+  }
+
   void processTriangle(btVector3* tri, int, int index) override {
     const Vec3 n = Rm * (*normals)[index];
     const Vec3 v0 = Rm * from_bt(tri[0]);
-    if ((centre - v0).dot(n) <= 0) return;  // behind the wall
+    const double height = (centre - v0).dot(n);
+    if (height <= 0 || height >= reach) return;  // behind the wall, or clear of its plane
+    // Clear of the plane unless some vertex is below it (the cheap test before clipping).
+    double lowest = height;
+    for (const Vec3& p : *points) lowest = std::min(lowest, height + (R * p).dot(n));
+    if (lowest >= 0) return;
     face.resize(0);
     for (int k = 0; k < 3; ++k) {
       const Vec3 v = Rm * from_bt(tri[k]);
@@ -62,6 +82,33 @@ struct HullAgainstMesh final : btTriangleCallback {
     clipped.resize(0);
     btPolyhedralContactClipping::clipFaceAgainstHull(btVector3(n.x(), n.y(), n.z()), *hull, body, face, clipped,
                                                      -BT_LARGE_FLOAT, 0, clip);
+    double clip_depth = 0;
+    std::size_t kept = 0;
+    for (auto& pd : clip.points)
+      if (pd.second <= reach && inside(pd.first)) {
+        clip.points[kept++] = pd;
+        clip_depth = std::max(clip_depth, pd.second);
+      }
+    clip.points.resize(kept);
+    // The clip's reference face is the hull face most against n; when the deepest
+    // feature is a vertex off that face (a tilted, elongated fragment), the clip
+    // misses it. The vertices below the plane over the triangle are then the contact.
+    vertex_points.clear();
+    double vertex_depth = 0;
+    const Vec3 e0 = Rm * from_bt(tri[1]) - v0, e1 = Rm * from_bt(tri[2]) - v0;
+    for (const Vec3& p : *points) {
+      const Vec3 v = centre + R * p;
+      const double d = -(v - v0).dot(n);
+      if (d <= 0) continue;
+      const Vec3 foot = v + d * n;  // on the triangle's plane
+      if (!over_triangle(foot - v0, e0, e1, n)) continue;
+      vertex_points.emplace_back(foot, d);
+      vertex_depth = std::max(vertex_depth, d);
+    }
+    if (vertex_depth > clip_depth * (1 + 1e-6) + 1e-12) {
+      for (const auto& [p, depth] : vertex_points) out->push_back(RawContact{a, b, p, n, depth});
+      return;
+    }
     if (clip.points.empty()) return;
     Vec3 c = Vec3::Zero();
     for (const auto& p : clip.points) c += p.first;
@@ -74,12 +121,19 @@ struct HullAgainstMesh final : btTriangleCallback {
     }
     if (!(area > 0)) area = 1e-12;
     for (const auto& [p, depth] : clip.points) {
-      if (depth > reach) continue;
       RawContact r{a, b, p, n, depth};
       r.weight = depth * area / static_cast<double>(clip.points.size());
       out->push_back(r);
     }
   }
+
+  // Whether u (in the triangle's plane, from its first corner) lies over the triangle
+  // spanned by e0 and e1 (normal n).
+  static bool over_triangle(const Vec3& u, const Vec3& e0, const Vec3& e1, const Vec3& n) {
+    const double c0 = e0.cross(u).dot(n), c1 = u.cross(e1).dot(n), c2 = (e1 - e0).cross(u - e0).dot(n);
+    return (c0 >= 0 && c1 >= 0 && c2 >= 0) || (c0 <= 0 && c1 <= 0 && c2 <= 0);
+  }
+  std::vector<std::pair<Vec3, double>> vertex_points;
 };
 
 class BulletDetector final : public CollisionDetector {
@@ -98,9 +152,9 @@ class BulletDetector final : public CollisionDetector {
     dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
     broadphase_ = std::make_unique<btDbvtBroadphase>();
     world_ = std::make_unique<btCollisionWorld>(dispatcher_.get(), broadphase_.get(), config_.get());
-    // Hulls: separating-axis test and clipping, against other hulls and against each
-    // mesh triangle (Bullet takes the triangle path only with SAT on).
-    world_->getDispatchInfo().m_enableSatConvex = true;
+    // Hull pairs: GJK finds the separating normal, then Bullet clips the two hulls'
+    // faces (m_enableSatConvex left off: its 900 edge-edge axes per pair of 20-face
+    // hulls cost 20 times GJK, measured on scenes/lab-3d-fragments.toml).
 
     for (int i = 0; i < m.body_count(); ++i) {
       const BodyModel& b = m.bodies[i];
@@ -192,6 +246,8 @@ class BulletDetector final : public CollisionDetector {
     q.body = objects_[i]->getWorldTransform();
     q.Rm = Rm;
     q.centre = s.x[i];
+    q.points = m.bodies[i].hull.get();
+    q.R = s.q[i].toRotationMatrix() * m.bodies[i].R_bp.transpose();
     q.reach = m.bodies[i].radius;
     q.a = i;
     q.out = &out;

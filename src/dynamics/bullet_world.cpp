@@ -28,6 +28,21 @@ struct TickIo {
   const std::vector<Vec3>* principal = nullptr;    // kg m^2, per body
   std::vector<char> split;  // per body: asymmetric, turned by the splitting
   bool planar = false;
+  // The state as the last tick wrote it: a tick hands Bullet only the bodies whose
+  // state someone else changed since (a test, a start file), so a plain run never
+  // round-trips an attitude through a quaternion.
+  std::vector<Vec3> last_x, last_v, last_w;
+  std::vector<Quat> last_q;
+
+  // Body i takes the state's pose and velocities if they are not the ones it wrote.
+  void take_changes(btRigidBody& b, std::size_t i) const {
+    const MillState& s = *state;
+    const bool same_pose = s.x[i] == last_x[i] && s.q[i].coeffs() == last_q[i].coeffs();
+    if (same_pose && s.v[i] == last_v[i] && s.w[i] == last_w[i]) return;
+    if (!same_pose) b.setCenterOfMassTransform(btTransform(bt(s.q[i]), bt(s.x[i])));
+    b.setLinearVelocity(bt(s.v[i]));
+    b.setAngularVelocity(bt(s.w[i]));
+  }
 };
 
 // Planar: the body turns about world z at dw_z/dt = M_z / I_zz. Bullet's step adds
@@ -55,6 +70,7 @@ class VelocityUpdate final : public btConstraintSolver {
     const btScalar dt = info.m_timeStep;
     for (int i = 0; i < n; ++i) {
       btRigidBody& b = *static_cast<btRigidBody*>(bodies[i]);
+      io->take_changes(b, i);
       b.clearForces();
       b.applyCentralForce(bt(io->force[i]) + (*io->weight)[i]);
       b.applyTorque(io->planar ? planar_torque(b, (*io->principal)[i], io->moment[i].z()) : bt(io->moment[i]));
@@ -79,18 +95,26 @@ class MillDynamicsWorld final : public btDiscreteDynamicsWorld {
  public:
   using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
   std::vector<btCollisionObject*> dynamic;  // the bodies, in body order
-  const TickIo* io = nullptr;
+  TickIo* io = nullptr;
 
   void updateAabbs() override {}
   void computeOverlappingPairs() override {}
   void performDiscreteCollisionDetection() override {}
   void applyGravity() override {}  // the weight is part of each tick's applied force
+  void clearForces() override {}   // VelocityUpdate sets each tick's forces afresh
+  // Only the mill parts have motion states, and they are read, never written: the
+  // stock passes would walk every 1.3 kB body twice a tick to find that out.
+  void synchronizeMotionStates() override {}
+  std::vector<btRigidBody*> kinematic;  // the mill parts
 
  protected:
   void predictUnconstraintMotion(btScalar) override {}  // only feeds CCD and predictive contacts
   void createPredictiveContacts(btScalar) override {}
   void calculateSimulationIslands() override {}
   void updateActivationState(btScalar) override {}  // bodies never sleep
+  void saveKinematicState(btScalar dt) override {
+    for (btRigidBody* p : kinematic) p->saveKinematicState(dt);
+  }
   void solveConstraints(btContactSolverInfo& info) override {
     if (dynamic.empty()) return;
     getConstraintSolver()->solveGroup(dynamic.data(), static_cast<int>(dynamic.size()), nullptr, 0, nullptr, 0, info,
@@ -132,6 +156,11 @@ class MillDynamicsWorld final : public btDiscreteDynamicsWorld {
         s.w[i].x() = s.w[i].y() = 0;  // rounding in I_w^-1 T, not motion
         b.setAngularVelocity(bt(s.w[i]));
       }
+      TickIo& out = *io;
+      out.last_x[i] = s.x[i];
+      out.last_v[i] = s.v[i];
+      out.last_q[i] = s.q[i];
+      out.last_w[i] = s.w[i];
     }
   }
 };
@@ -198,11 +227,6 @@ struct BulletWorld::Impl {
   std::vector<Vec3> principal;
   std::vector<btVector3> weight;  // N, mass times the world's gravity
   TickIo io;
-  // The state as the last tick wrote it: a tick hands Bullet only the bodies whose
-  // state someone else changed since (a test, a start file), so a plain run never
-  // round-trips an attitude through a quaternion.
-  std::vector<Vec3> last_x, last_v, last_w;
-  std::vector<Quat> last_q;
   double time = 0;
   double omega = 0;
   PreTick pre = nullptr;
@@ -279,9 +303,9 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>()) {
   force.assign(m.bodies.size(), Vec3::Zero());
   moment = force;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  w.last_x.assign(m.bodies.size(), Vec3::Constant(nan));
-  w.last_v = w.last_w = w.last_x;
-  w.last_q.assign(m.bodies.size(), Quat(nan, nan, nan, nan));
+  w.io.last_x.assign(m.bodies.size(), Vec3::Constant(nan));
+  w.io.last_v = w.io.last_w = w.io.last_x;
+  w.io.last_q.assign(m.bodies.size(), Quat(nan, nan, nan, nan));
   for (std::size_t p = 0; p < m.parts.size(); ++p) {
     w.meshes.push_back(std::make_unique<MeshBvh>(m.parts[p].mesh));
     w.motions.push_back(std::make_unique<DriveMotionState>(m.drive, w.time));
@@ -291,6 +315,7 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>()) {
     part->setActivationState(DISABLE_DEACTIVATION);
     part->setUserIndex(-1 - static_cast<int>(p));
     w.world.addRigidBody(part.get(), 0, 0);
+    w.world.kinematic.push_back(part.get());
     w.parts.push_back(std::move(part));
   }
 }
@@ -304,14 +329,6 @@ void BulletWorld::tick(const MillModel& m, MillState& s, PreTick pre_tick, void*
   Impl& w = *impl_;
   w.time = s.time;
   w.omega = m.drive.omega_at(s.time);
-  for (std::size_t i = 0; i < w.bodies.size(); ++i) {
-    const bool same_pose = s.x[i] == w.last_x[i] && s.q[i].coeffs() == w.last_q[i].coeffs();
-    if (same_pose && s.v[i] == w.last_v[i] && s.w[i] == w.last_w[i]) continue;
-    btRigidBody& b = *w.bodies[i];
-    if (!same_pose) b.setCenterOfMassTransform(btTransform(bt(s.q[i]), bt(s.x[i])));
-    b.setLinearVelocity(bt(s.v[i]));
-    b.setAngularVelocity(bt(s.w[i]));
-  }
   w.pre = pre_tick;
   w.user = user;
   w.io.force = force.data();
@@ -319,10 +336,6 @@ void BulletWorld::tick(const MillModel& m, MillState& s, PreTick pre_tick, void*
   w.io.state = &s;
   w.world.stepSimulation(m.dt, 0);  // one internal tick of exactly dt
   w.pre = nullptr;
-  w.last_x = s.x;
-  w.last_v = s.v;
-  w.last_q = s.q;
-  w.last_w = s.w;
 }
 
 void BulletWorld::serialize(const std::string& path) const {
