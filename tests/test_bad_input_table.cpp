@@ -126,6 +126,10 @@ TEST(BadInput, TableOfRefusals) {
       {"--seed -5", "run {S} -o {D}/x.h5 --seed -5" + quick, 2, E + "--seed -5: must be >= 0", "{D}/x.h5"},
       {"measure --from nan", "measure {D}/run.h5 --from nan", 2, E + "--from nan: must be a number", ""},
       {"measure --y0 floor", "measure {D}/run.h5 --y0 floor", 2, E + "--y0 floor: must be 'shell' or 'axis'", ""},
+      {"hull with a diameter", "run {S} -o {D}/x.h5 --set charge.shape='\"hull\"'" + quick, 2,
+       E + "{D}/s.toml: charge.diameter: a hull's size is its mesh's (scale it with scale)", "{D}/x.h5"},
+      {"gyroscopic step misspelt", "run {S} -o {D}/x.h5 --set simulation.gyroscopic='\"implicit\"'" + quick, 2,
+       E + "--set simulation.gyroscopic: must be \"splitting\" or \"bullet\"", "{D}/x.h5"},
       // 2. The meshes must be the mill the scene describes.
       {"mill.radius against the mesh", "run {S} -o {D}/x.h5 --set mill.radius=0.5" + quick, 2,
        E + "--set mill.radius: 0.5 m, but the mill's shell (its part of least reach) reaches r = 0.762 m from the "

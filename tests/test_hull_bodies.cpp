@@ -19,7 +19,6 @@
 
 #include "core/error.hpp"
 #include "dynamics/energy.hpp"
-#include "dynamics/initial_state.hpp"
 #include "fixtures.hpp"
 #include "geometry/mesh_inertia.hpp"
 #include "geometry/stl_writer.hpp"
@@ -138,14 +137,7 @@ double cube_slide(double deg, double mu, double T) {
   s.time = 0;
   Workspace ws(m);
   const double x0 = s.x[0].x();
-  int k = 0;
-  while (s.time < T) {
-    step(m, s, ws);
-    if (getenv("HULL_DEBUG") && (k++ % 2000) == 0) {
-      std::printf("t %.4f x %.5f y %.6f vx %.4f w %.3f %.3f %.3f contacts %zu raw %zu\n", s.time, s.x[0].x(), s.x[0].y(), s.v[0].x(), s.w[0].x(), s.w[0].y(), s.w[0].z(), s.contacts.size(), ws.raw.size());
-      for (const auto& r : ws.raw) std::printf("   raw b %d p %.4f %.4f %.4f n %.3f %.3f %.3f d %.3g\n", r.b, r.point.x(), r.point.y(), r.point.z(), r.normal.x(), r.normal.y(), r.normal.z(), r.depth);
-    }
-  }
+  while (s.time < T) step(m, s, ws);
   EXPECT_LT(std::abs(s.x[0].y() - 0.5 * side), 1e-3) << deg << " deg: the cube stays on its face";
   return s.x[0].x() - x0;
 }
@@ -189,8 +181,6 @@ Bounce drop_and_slide(const BodyModel& body, CollisionBackend backend) {
     bool touched = false;
     for (int k = 0; k < 400000; ++k) {
       step(m, s, ws);
-      if (getenv("HULL_DEBUG") && !s.contacts.empty() && k >= 50)
-        std::printf("k %d y %.7f vy %.5f depth %.3g raw %zu n %.4f %.4f %.4f w %.3f %.3f %.3f\n", k, s.x[0].y(), s.v[0].y(), s.contacts[0].delta, ws.raw.size(), s.contacts[0].normal.x(), s.contacts[0].normal.y(), s.contacts[0].normal.z(), s.w[0].x(), s.w[0].y(), s.w[0].z());
       touched |= !s.contacts.empty();
       if (touched && s.contacts.empty()) break;
     }
@@ -286,22 +276,3 @@ TEST_F(HullScene, AHullIsRefusedWithTheAnalyticBackendOrADiameter) {
 
 }  // namespace
 }  // namespace millsim::test
-namespace millsim::test {
-TEST(HullDebug, Fragments) {
-  if (!getenv("HULL_DEBUG")) GTEST_SKIP();
-  MillModel m = load_scene(std::string(MILLSIM_SOURCE_DIR) + "/scenes/lab-3d-fragments.toml", {"simulation.settle_time=0.3"});
-  MillState s = initial_state(m);
-  Workspace ws(m);
-  for (int k = 0; k < 1500; ++k) {
-    step(m, s, ws);
-    double worst = 0; const Contact* wc = nullptr;
-    for (const auto& c : s.contacts) if (c.delta > worst) { worst = c.delta; wc = &c; }
-    if (k % 100 == 0 || worst > 0.005) {
-      std::printf("k %d contacts %zu raw %zu worst %.4g", k, s.contacts.size(), ws.raw.size(), worst);
-      if (wc) std::printf(" a %d b %d n %.3f %.3f %.3f x %.3f %.3f %.3f", wc->a, wc->b, wc->normal.x(), wc->normal.y(), wc->normal.z(), s.x[wc->a].x(), s.x[wc->a].y(), s.x[wc->a].z());
-      std::printf("\n");
-      if (worst > 0.005) break;
-    }
-  }
-}
-}

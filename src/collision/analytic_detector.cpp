@@ -232,14 +232,20 @@ class AnalyticDetector final : public CollisionDetector {
       lo = lo.cwiseMin(prim_[i].c);
       hi = hi.cwiseMax(prim_[i].c);
     }
+    // A state gone non-finite has no pairs to find; the health watch reports it.
+    if (!(lo.allFinite() && hi.allFinite())) return;
     double cell = cell_;
     int nx, ny, nz;
-    // Bodies far outside the mill must not make the grid huge: coarsen instead.
+    // Bodies far outside the mill must not make the grid huge: coarsen instead, counting
+    // cells in doubles (bodies 1e20 m apart, as a gravity of 1e30 makes them, overflow an int).
     for (;;) {
-      nx = static_cast<int>((hi.x() - lo.x()) / cell) + 1;
-      ny = static_cast<int>((hi.y() - lo.y()) / cell) + 1;
-      nz = static_cast<int>((hi.z() - lo.z()) / cell) + 1;
-      if (static_cast<double>(nx) * ny * nz <= 64.0 * small_.size() + 4096) break;
+      const Vec3 n = (((hi - lo) / cell).array().floor() + 1.0).matrix();
+      if (n.prod() <= 64.0 * small_.size() + 4096) {
+        nx = static_cast<int>(n.x());
+        ny = static_cast<int>(n.y());
+        nz = static_cast<int>(n.z());
+        break;
+      }
       cell *= 2;
     }
     const std::size_t ncell = static_cast<std::size_t>(nx) * ny * nz;

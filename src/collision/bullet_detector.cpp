@@ -136,6 +136,10 @@ struct HullAgainstMesh final : btTriangleCallback {
   std::vector<std::pair<Vec3, double>> vertex_points;
 };
 
+bool same_shape(const BodyModel& a, const BodyModel& b) {
+  return a.shape == b.shape && a.radius == b.radius && a.length == b.length && a.hull == b.hull;
+}
+
 class BulletDetector final : public CollisionDetector {
  public:
   explicit BulletDetector(const MillModel& m) {
@@ -159,15 +163,19 @@ class BulletDetector final : public CollisionDetector {
     for (int i = 0; i < m.body_count(); ++i) {
       const BodyModel& b = m.bodies[i];
       std::unique_ptr<btConvexShape> shape;
-      if (b.shape == Shape::Sphere) {
+      // The charge's bodies are alike: they share one shape (a hull's polyhedral
+      // features cost a convex-hull computation each).
+      if (i > 0 && same_shape(b, m.bodies[i - 1])) {
+        body_shapes_.push_back(body_shapes_.back());
+      } else if (b.shape == Shape::Sphere) {
         shape = std::make_unique<btSphereShape>(b.radius);
       } else if (b.shape == Shape::Hull) {
         auto hull = std::make_unique<btConvexHullShape>();
         for (const Vec3& p : *b.hull) hull->addPoint(btVector3(p.x(), p.y(), p.z()), false);
         hull->recalcLocalAabb();
-        // Faces and edges for Bullet's polyhedral clipping (SAT, then the contact face
-        // clipped against the other hull or triangle): a face resting on a face gets
-        // its corners, where GJK/EPA's perturbed points wander over it.
+        // Faces and edges for Bullet's polyhedral clipping (GJK's normal, then the two
+        // hulls' faces clipped): a face resting on a face gets its corners, where
+        // GJK/EPA's perturbed points wander over it.
         hull->initializePolyhedralFeatures();
         // Bullet grows a hull by its margin (0.04 m by default, most of a lab ball):
         // keep it a small fraction of the body so that the contact is the mesh's surface.
@@ -177,14 +185,17 @@ class BulletDetector final : public CollisionDetector {
         shape = std::make_unique<btCylinderShape>(btVector3(b.radius, 0.5 * b.length, b.radius));
         shape->setMargin(btScalar(0.04 * b.radius));
       }
+      if (shape) {
+        body_shapes_.push_back(shape.get());
+        shapes_.push_back(std::move(shape));
+      }
       auto obj = std::make_unique<btCollisionObject>();
-      obj->setCollisionShape(shape.get());
+      obj->setCollisionShape(body_shapes_.back());
       obj->setUserIndex(i);
       // A hull meets the mesh through HullAgainstMesh, not Bullet's pair.
       const bool hull = b.shape == Shape::Hull;
       world_->addCollisionObject(obj.get(), kBodies, hull ? kBodies : kBodies | kMesh);
       if (hull) hulls_.push_back(i);
-      shapes_.push_back(std::move(shape));
       objects_.push_back(std::move(obj));
     }
     for (std::size_t p = 0; p < m.parts.size(); ++p) {
@@ -240,7 +251,7 @@ class BulletDetector final : public CollisionDetector {
   static constexpr int kBodies = 1, kMesh = 2;  // broadphase groups
 
   void hull_against_mesh(const MillModel& m, const MillState& s, int i, const Mat3& Rm, std::vector<RawContact>& out) {
-    const auto* shape = static_cast<const btConvexHullShape*>(shapes_[i].get());
+    const auto* shape = static_cast<const btConvexHullShape*>(body_shapes_[i]);
     HullAgainstMesh q;
     q.hull = shape->getConvexPolyhedron();
     q.body = objects_[i]->getWorldTransform();
@@ -267,7 +278,8 @@ class BulletDetector final : public CollisionDetector {
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btDbvtBroadphase> broadphase_;
   std::unique_ptr<btCollisionWorld> world_;
-  std::vector<std::unique_ptr<btConvexShape>> shapes_;
+  std::vector<std::unique_ptr<btConvexShape>> shapes_;  // one per distinct body
+  std::vector<btConvexShape*> body_shapes_;              // per body, into shapes_
   std::vector<std::unique_ptr<btCollisionObject>> objects_;
   std::vector<std::unique_ptr<MeshBvh>> meshes_;
   std::vector<std::unique_ptr<btCollisionObject>> mesh_objects_;

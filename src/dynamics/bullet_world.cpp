@@ -252,10 +252,17 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>()) {
   w.world.io = &w.io;
   w.solver.io = &w.io;
   w.bodies.reserve(m.bodies.size());
-  for (const BodyModel& b : m.bodies) {
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+    const BodyModel& b = m.bodies[i];
     // The body frame in Bullet is the principal frame, so its inertia is diagonal.
+    // Alike bodies (the charge) share one shape.
     std::unique_ptr<btCollisionShape> shape;
-    if (b.shape == Shape::Sphere) {
+    const BodyModel* prev = i > 0 ? &m.bodies[i - 1] : nullptr;
+    const bool alike = prev && prev->shape == b.shape && prev->radius == b.radius && prev->length == b.length &&
+                       prev->hull == b.hull && prev->R_bp == b.R_bp;
+    if (alike) {
+      // the last shape made
+    } else if (b.shape == Shape::Sphere) {
       shape = std::make_unique<btSphereShape>(b.radius);
     } else if (b.shape == Shape::Hull) {
       auto hull = std::make_unique<btConvexHullShape>();
@@ -277,7 +284,8 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>()) {
       w.shapes.push_back(std::move(cyl));
       shape = std::move(compound);
     }
-    btRigidBody::btRigidBodyConstructionInfo info(b.mass, nullptr, shape.get(), bt(b.principal));
+    if (shape) w.shapes.push_back(std::move(shape));
+    btRigidBody::btRigidBodyConstructionInfo info(b.mass, nullptr, w.shapes.back().get(), bt(b.principal));
     info.m_friction = info.m_rollingFriction = info.m_spinningFriction = info.m_restitution = 0;
     btRigidBody* body = w.bodies.emplace(info);
     body->setActivationState(DISABLE_DEACTIVATION);
@@ -295,7 +303,6 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>()) {
     w.io.split.push_back(gyroscopic && !bullet_gyro);
     w.principal.push_back(b.principal);
     w.weight.push_back(bt(b.mass * m.gravity));
-    w.shapes.push_back(std::move(shape));
   }
   w.io.weight = &w.weight;
   w.io.principal = &w.principal;
