@@ -1,6 +1,7 @@
 // millsim bench: particle-timesteps per second of wall time with the drive on,
 // for lab-2d, lab-3d, and lab-3d lengthened to about 500 ... 20,000 balls, with
 // the share of each stage of the step. One core (the step is single-threaded).
+#include <malloc.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -36,11 +37,19 @@ struct Figure {
   long steps;
   double wall, rate;
   StageTimes times;
+  double bytes_per_body;  // heap the state and workspace hold, after settling, per body
 };
+
+// Bytes malloc has handed out and not taken back (small blocks and mmapped ones).
+double heap_in_use() {
+  const struct mallinfo2 mi = mallinfo2();
+  return static_cast<double>(mi.uordblks) + static_cast<double>(mi.hblkhd);
+}
 
 // Settles (untimed) with the drive already at speed, then times `steps` steps.
 Figure measure(const std::string& name, MillModel m, const BenchArgs& a) {
   m.drive.ramp_time = 0;
+  const double heap0 = heap_in_use();
   MillState s = initial_state(m);
   Workspace ws(m);
   s.time = -a.settle;
@@ -48,16 +57,20 @@ Figure measure(const std::string& name, MillModel m, const BenchArgs& a) {
   m.settle_time = settle_steps * m.dt;
   s.time = -m.settle_time;
   while (s.step < settle_steps + std::llround(a.warm / m.dt)) step(m, s, ws);
+  // The detector's mesh BVH and the Bullet world's copy of it are counted too: per body
+  // they vanish as the charge grows.
+  const double per_body = (heap_in_use() - heap0) / m.body_count();
   ws.times = StageTimes{};
   const auto t0 = std::chrono::steady_clock::now();
   for (long k = 0; k < a.steps; ++k) step(m, s, ws);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  Figure f{name, m.body_count(), a.steps, wall, a.steps * static_cast<double>(m.body_count()) / wall, ws.times};
+  Figure f{name, m.body_count(), a.steps, wall, a.steps * static_cast<double>(m.body_count()) / wall, ws.times,
+           per_body};
   const double sum = f.times.detect + f.times.forces + f.times.integrate + f.times.account;
   std::printf("%-22s %6d bodies  %9.3g particle-steps/s  %7.2f us/particle-step  "
-              "detect %4.1f%%  forces %4.1f%%  integrate %4.1f%%  books %4.1f%%\n",
+              "detect %4.1f%%  forces %4.1f%%  integrate %4.1f%%  books %4.1f%%  %5.0f B/body\n",
               name.c_str(), f.bodies, f.rate, 1e6 / f.rate, 100 * f.times.detect / sum, 100 * f.times.forces / sum,
-              100 * f.times.integrate / sum, 100 * f.times.account / sum);
+              100 * f.times.integrate / sum, 100 * f.times.account / sum, f.bytes_per_body);
   std::fflush(stdout);
   return f;
 }
@@ -100,7 +113,7 @@ int bench(const BenchArgs& a) {
       out << "  {\"name\": \"" << f.name << "\", \"bodies\": " << f.bodies << ", \"steps\": " << f.steps
           << ", \"wall_s\": " << f.wall << ", \"particle_steps_per_s\": " << f.rate << ", \"detect_s\": "
           << f.times.detect << ", \"forces_s\": " << f.times.forces << ", \"integrate_s\": " << f.times.integrate
-          << ", \"books_s\": " << f.times.account << "}" << (i + 1 < figs.size() ? "," : "") << "\n";
+          << ", \"books_s\": " << f.times.account << ", \"bytes_per_body\": " << f.bytes_per_body << "}" << (i + 1 < figs.size() ? "," : "") << "\n";
     }
     out << "]\n";
     io::write_text_atomically(a.json, out.str());
