@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 
+#include "collision/bullet_convert.hpp"
 #include "collision/closest_point.hpp"
 #include "collision/cylinder_contact.hpp"
 #include "collision/detector.hpp"
@@ -24,7 +25,6 @@ struct Rot {
   Vec3 to_mill(const Vec3& u) const { return Vec3(cs * u.x() + sn * u.y(), -sn * u.x() + cs * u.y(), u.z()); }
 };
 
-Vec3 bt(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
 
 // A ridge of a mesh part seen from the charge (a lifter's apex): where a cylinder's
 // side can touch without either face's test seeing it.
@@ -98,7 +98,7 @@ struct SphereQuery final : btTriangleCallback {
   std::vector<RawContact>* out = nullptr;
 
   void processTriangle(btVector3* t, int, int index) override {
-    const Vec3 p = closest_point_on_triangle(c, bt(t[0]), bt(t[1]), bt(t[2]));
+    const Vec3 p = closest_point_on_triangle(c, from_bt(t[0]), from_bt(t[1]), from_bt(t[2]));
     const Vec3 d = c - p;
     const double d2 = d.squaredNorm();
     // One-sided: a triangle only pushes spheres whose centre is on its inner side.
@@ -119,7 +119,7 @@ struct CylinderQuery final : btTriangleCallback {
 
   void processTriangle(btVector3* t, int, int index) override {
     const Vec3& n = part->bvh->normals()[index];
-    cylinder_triangle(c, axis, h, r, bt(t[0]), bt(t[1]), bt(t[2]), n, [&](const Contact2& k) {
+    cylinder_triangle(c, axis, h, r, from_bt(t[0]), from_bt(t[1]), from_bt(t[2]), n, [&](const Contact2& k) {
       out->push_back(RawContact{a, b, rot.to_world(k.point), rot.to_world(k.normal), k.depth});
     });
     for (const ConvexEdge& e : part->edges[index]) {

@@ -6,22 +6,18 @@
 #include <BulletCollision/CollisionShapes/btConvexPolyhedron.h>
 #include <BulletCollision/NarrowPhaseCollision/btPolyhedralContactClipping.h>
 
+#include "collision/bullet_convert.hpp"
 #include "collision/detector.hpp"
 #include "collision/mesh_bvh.hpp"
 
 
 namespace millsim {
 
-const double kHullMargin = 0.002;  // of the bounding radius (docs/bullet.md)
+// Bullet grows a hull by its margin: a fraction of its bounding radius (docs/bullet.md).
+constexpr double kHullMargin = 0.002;
 
 namespace {
 
-btTransform to_bt(const Vec3& x, const Mat3& R) {
-  btMatrix3x3 b(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2));
-  return btTransform(b, btVector3(x.x(), x.y(), x.z()));
-}
-
-Vec3 from_bt(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
 
 // The points of one triangle clipped against a hull (Bullet's clipFaceAgainstHull).
 struct ClipPoints final : btDiscreteCollisionDetectorInterface::Result {
@@ -76,7 +72,7 @@ struct HullAgainstMesh final : btTriangleCallback {
     face.resize(0);
     for (int k = 0; k < 3; ++k) {
       const Vec3 v = Rm * from_bt(tri[k]);
-      face.push_back(btVector3(v.x(), v.y(), v.z()));
+      face.push_back(to_bt(v));
     }
     clip.points.clear();
     clipped.resize(0);
@@ -136,10 +132,6 @@ struct HullAgainstMesh final : btTriangleCallback {
   std::vector<std::pair<Vec3, double>> vertex_points;
 };
 
-bool same_shape(const BodyModel& a, const BodyModel& b) {
-  return a.shape == b.shape && a.radius == b.radius && a.length == b.length && a.hull == b.hull;
-}
-
 class BulletDetector final : public CollisionDetector {
  public:
   explicit BulletDetector(const MillModel& m) {
@@ -165,7 +157,7 @@ class BulletDetector final : public CollisionDetector {
       std::unique_ptr<btConvexShape> shape;
       // The charge's bodies are alike: they share one shape (a hull's polyhedral
       // features cost a convex-hull computation each).
-      if (i > 0 && same_shape(b, m.bodies[i - 1])) {
+      if (i > 0 && b.same_geometry(m.bodies[i - 1])) {
         body_shapes_.push_back(body_shapes_.back());
       } else if (b.shape == Shape::Sphere) {
         shape = std::make_unique<btSphereShape>(b.radius);

@@ -22,9 +22,6 @@ class CollisionDetector {
 };
 
 std::unique_ptr<CollisionDetector> make_bullet_detector(const MillModel& m);
-// Bullet's collision margin of a hull body, a fraction of its bounding radius: the
-// hull is grown by it, so contacts start that far outside the mesh's faces.
-extern const double kHullMargin;
 std::unique_ptr<CollisionDetector> make_analytic_detector(const MillModel& m);
 std::unique_ptr<CollisionDetector> make_detector(const MillModel& m);
 

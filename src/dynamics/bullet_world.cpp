@@ -2,20 +2,16 @@
 
 #include <btBulletDynamicsCommon.h>
 
-#include <cstdio>
-#include <filesystem>
 #include <limits>
+#include <stdexcept>
 
+#include "collision/bullet_convert.hpp"
 #include "collision/mesh_bvh.hpp"
 #include "dynamics/rigid_rotation.hpp"
-#include <stdexcept>
+#include "io/atomic_text.hpp"
 
 namespace millsim {
 namespace {
-
-btVector3 bt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
-Vec3 eig(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
-btQuaternion bt(const Quat& q) { return btQuaternion(q.x(), q.y(), q.z(), q.w()); }
 
 // What the contact layer hands the bodies for one tick, and where the tick's
 // result goes: read and written inside Bullet's own passes over the bodies, so
@@ -24,9 +20,9 @@ struct TickIo {
   const Vec3* force = nullptr;   // N, world, per body
   const Vec3* moment = nullptr;  // N m, world, per body
   MillState* state = nullptr;
-  const std::vector<btVector3>* weight = nullptr;  // N, mass times gravity, per body
-  const std::vector<Vec3>* principal = nullptr;    // kg m^2, per body
-  std::vector<char> split;  // per body: asymmetric, turned by the splitting
+  std::vector<btVector3> weight;  // N, mass times gravity, per body
+  std::vector<Vec3> principal;    // kg m^2, per body
+  std::vector<char> split;        // per body: asymmetric, turned by the splitting
   bool planar = false;
   // The state as the last tick wrote it: a tick hands Bullet only the bodies whose
   // state someone else changed since (a test, a start file), so a plain run never
@@ -39,9 +35,9 @@ struct TickIo {
     const MillState& s = *state;
     const bool same_pose = s.x[i] == last_x[i] && s.q[i].coeffs() == last_q[i].coeffs();
     if (same_pose && s.v[i] == last_v[i] && s.w[i] == last_w[i]) return;
-    if (!same_pose) b.setCenterOfMassTransform(btTransform(bt(s.q[i]), bt(s.x[i])));
-    b.setLinearVelocity(bt(s.v[i]));
-    b.setAngularVelocity(bt(s.w[i]));
+    if (!same_pose) b.setCenterOfMassTransform(btTransform(to_bt(s.q[i]), to_bt(s.x[i])));
+    b.setLinearVelocity(to_bt(s.v[i]));
+    b.setAngularVelocity(to_bt(s.w[i]));
   }
 };
 
@@ -49,9 +45,9 @@ struct TickIo {
 // dt I_w^-1 T, so hand it T = I_w e_z M_z / I_zz, whose response is along z alone.
 btVector3 planar_torque(const btRigidBody& b, const Vec3& principal, double mz) {
   const btMatrix3x3& R = b.getWorldTransform().getBasis();
-  const Vec3 ez_p = eig(R.transpose() * btVector3(0, 0, 1));
+  const Vec3 ez_p = from_bt(R.transpose() * btVector3(0, 0, 1));
   const Vec3 iez_p = principal.cwiseProduct(ez_p);
-  return R * bt(Vec3(iez_p * (mz / ez_p.dot(iez_p))));
+  return R * to_bt(Vec3(iez_p * (mz / ez_p.dot(iez_p))));
 }
 
 // With no constraints and no manifolds, the only job Bullet's discrete world gives
@@ -72,8 +68,8 @@ class VelocityUpdate final : public btConstraintSolver {
       btRigidBody& b = *static_cast<btRigidBody*>(bodies[i]);
       io->take_changes(b, i);
       b.clearForces();
-      b.applyCentralForce(bt(io->force[i]) + (*io->weight)[i]);
-      b.applyTorque(io->planar ? planar_torque(b, (*io->principal)[i], io->moment[i].z()) : bt(io->moment[i]));
+      b.applyCentralForce(to_bt(io->force[i]) + io->weight[i]);
+      b.applyTorque(io->planar ? planar_torque(b, io->principal[i], io->moment[i].z()) : to_bt(io->moment[i]));
       if (b.getFlags() & BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY) {
         const btVector3 gyro = b.computeGyroscopicImpulseImplicit_Body(dt);
         b.integrateVelocities(dt);
@@ -127,34 +123,34 @@ class MillDynamicsWorld final : public btDiscreteDynamicsWorld {
   // new state is copied out to the MillState while it is in cache.
   void integrateTransforms(btScalar dt) override {
     MillState& s = *io->state;
-    const std::vector<Vec3>& principal = *io->principal;
+    const std::vector<Vec3>& principal = io->principal;
     for (std::size_t i = 0; i < dynamic.size(); ++i) {
       btRigidBody& b = *static_cast<btRigidBody*>(dynamic[i]);
       if (io->split[i]) {
         const btTransform& t = b.getCenterOfMassTransform();
         btQuaternion bq;
         t.getBasis().getRotation(bq);
-        Quat q(bq.w(), bq.x(), bq.y(), bq.z());
-        Vec3 pi = principal[i].cwiseProduct(eig(t.getBasis().transpose() * b.getAngularVelocity()));
+        Quat q = from_bt(bq);
+        Vec3 pi = principal[i].cwiseProduct(from_bt(t.getBasis().transpose() * b.getAngularVelocity()));
         free_rotation(principal[i], dt, pi, q);
         const btVector3 x = t.getOrigin() + b.getLinearVelocity() * dt;
-        b.proceedToTransform(btTransform(bt(q), x));
-        b.setAngularVelocity(bt(Vec3(q * pi.cwiseQuotient(principal[i]))));
+        b.proceedToTransform(btTransform(to_bt(q), x));
+        b.setAngularVelocity(to_bt(Vec3(q * pi.cwiseQuotient(principal[i]))));
       } else {
         btTransform next;
         b.predictIntegratedTransform(dt, next);
         b.proceedToTransform(next);
       }
       const btTransform& t = b.getCenterOfMassTransform();
-      s.x[i] = eig(t.getOrigin());
+      s.x[i] = from_bt(t.getOrigin());
       btQuaternion q;
       t.getBasis().getRotation(q);
-      s.q[i] = Quat(q.w(), q.x(), q.y(), q.z());
-      s.v[i] = eig(b.getLinearVelocity());
-      s.w[i] = eig(b.getAngularVelocity());
+      s.q[i] = from_bt(q);
+      s.v[i] = from_bt(b.getLinearVelocity());
+      s.w[i] = from_bt(b.getAngularVelocity());
       if (io->planar && (s.w[i].x() != 0 || s.w[i].y() != 0)) {
         s.w[i].x() = s.w[i].y() = 0;  // rounding in I_w^-1 T, not motion
-        b.setAngularVelocity(bt(s.w[i]));
+        b.setAngularVelocity(to_bt(s.w[i]));
       }
       TickIo& out = *io;
       out.last_x[i] = s.x[i];
@@ -209,11 +205,10 @@ class BodyBlock {
   std::size_t n_ = 0, cap_ = 0;
 };
 
-bool isotropic(const Vec3& p) { return p.maxCoeff() - p.minCoeff() <= 1e-12 * p.maxCoeff(); }
-
 }  // namespace
 
 struct BulletWorld::Impl {
+  explicit Impl(const DriveModel& d) : motion(d, time) {}
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
@@ -222,12 +217,10 @@ struct BulletWorld::Impl {
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   BodyBlock bodies;
   std::vector<std::unique_ptr<MeshBvh>> meshes;
-  std::vector<std::unique_ptr<DriveMotionState>> motions;
-  std::vector<std::unique_ptr<btRigidBody>> parts;
-  std::vector<Vec3> principal;
-  std::vector<btVector3> weight;  // N, mass times the world's gravity
-  TickIo io;
   double time = 0;
+  DriveMotionState motion;  // every part turns with the drive
+  std::vector<std::unique_ptr<btRigidBody>> parts;
+  TickIo io;
   double omega = 0;
   PreTick pre = nullptr;
   void* user = nullptr;
@@ -244,9 +237,9 @@ struct BulletWorld::Impl {
   }
 };
 
-BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>()) {
+BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>(m.drive)) {
   Impl& w = *impl_;
-  w.world.setGravity(bt(m.gravity));
+  w.world.setGravity(to_bt(m.gravity));
   w.world.setWorldUserInfo(&w);
   w.world.setInternalTickCallback(&Impl::on_pre_tick, &w, true);
   w.world.io = &w.io;
@@ -257,35 +250,24 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>()) {
     // The body frame in Bullet is the principal frame, so its inertia is diagonal.
     // Alike bodies (the charge) share one shape.
     std::unique_ptr<btCollisionShape> shape;
-    const BodyModel* prev = i > 0 ? &m.bodies[i - 1] : nullptr;
-    const bool alike = prev && prev->shape == b.shape && prev->radius == b.radius && prev->length == b.length &&
-                       prev->hull == b.hull && prev->R_bp == b.R_bp;
-    if (alike) {
+    if (i > 0 && b.same_geometry(m.bodies[i - 1])) {
       // the last shape made
     } else if (b.shape == Shape::Sphere) {
       shape = std::make_unique<btSphereShape>(b.radius);
     } else if (b.shape == Shape::Hull) {
       auto hull = std::make_unique<btConvexHullShape>();
-      for (const Vec3& p : *b.hull) {
-        const Vec3 pp = b.R_bp.transpose() * p;  // principal frame
-        hull->addPoint(btVector3(pp.x(), pp.y(), pp.z()), false);
-      }
+      for (const Vec3& p : *b.hull) hull->addPoint(to_bt(Vec3(b.R_bp.transpose() * p)), false);  // principal frame
       hull->recalcLocalAabb();
       shape = std::move(hull);
     } else {
       auto cyl = std::make_unique<btCylinderShape>(btVector3(b.radius, 0.5 * b.length, b.radius));
       auto compound = std::make_unique<btCompoundShape>(false, 1);
-      const Mat3 Rpb = b.R_bp.transpose();  // body frame -> principal frame
-      btTransform child;
-      child.setIdentity();
-      child.setBasis(btMatrix3x3(Rpb(0, 0), Rpb(0, 1), Rpb(0, 2), Rpb(1, 0), Rpb(1, 1), Rpb(1, 2), Rpb(2, 0),
-                                 Rpb(2, 1), Rpb(2, 2)));
-      compound->addChildShape(child, cyl.get());
+      compound->addChildShape(to_bt(Vec3::Zero(), b.R_bp.transpose()), cyl.get());  // body -> principal frame
       w.shapes.push_back(std::move(cyl));
       shape = std::move(compound);
     }
     if (shape) w.shapes.push_back(std::move(shape));
-    btRigidBody::btRigidBodyConstructionInfo info(b.mass, nullptr, w.shapes.back().get(), bt(b.principal));
+    btRigidBody::btRigidBodyConstructionInfo info(b.mass, nullptr, w.shapes.back().get(), to_bt(b.principal));
     info.m_friction = info.m_rollingFriction = info.m_spinningFriction = info.m_restitution = 0;
     btRigidBody* body = w.bodies.emplace(info);
     body->setActivationState(DISABLE_DEACTIVATION);
@@ -293,7 +275,7 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>()) {
     body->setUserIndex(static_cast<int>(w.bodies.size()) - 1);
     // Only an asymmetric body has a gyroscopic term; in planar mode the constraint
     // takes it (each body turns about the world z axis only).
-    const bool gyroscopic = !m.planar && !isotropic(b.principal);
+    const bool gyroscopic = !m.planar && !b.isotropic();
     const bool bullet_gyro = gyroscopic && m.gyroscopic == GyroscopicStep::BulletImplicit;
     body->setFlags(bullet_gyro ? BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY : 0);
     if (m.planar) body->setLinearFactor(btVector3(1, 1, 0));
@@ -301,11 +283,9 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>()) {
     w.world.addRigidBody(body, 0, 0);
     w.world.dynamic.push_back(body);
     w.io.split.push_back(gyroscopic && !bullet_gyro);
-    w.principal.push_back(b.principal);
-    w.weight.push_back(bt(b.mass * m.gravity));
+    w.io.principal.push_back(b.principal);
+    w.io.weight.push_back(to_bt(Vec3(b.mass * m.gravity)));
   }
-  w.io.weight = &w.weight;
-  w.io.principal = &w.principal;
   w.io.planar = m.planar;
   force.assign(m.bodies.size(), Vec3::Zero());
   moment = force;
@@ -315,8 +295,7 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>()) {
   w.io.last_q.assign(m.bodies.size(), Quat(nan, nan, nan, nan));
   for (std::size_t p = 0; p < m.parts.size(); ++p) {
     w.meshes.push_back(std::make_unique<MeshBvh>(m.parts[p].mesh));
-    w.motions.push_back(std::make_unique<DriveMotionState>(m.drive, w.time));
-    btRigidBody::btRigidBodyConstructionInfo info(0, w.motions.back().get(), w.meshes.back()->shape());
+    btRigidBody::btRigidBodyConstructionInfo info(0, &w.motion, w.meshes.back()->shape());
     auto part = std::make_unique<btRigidBody>(info);
     part->setCollisionFlags(part->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
     part->setActivationState(DISABLE_DEACTIVATION);
@@ -348,21 +327,12 @@ void BulletWorld::tick(const MillModel& m, MillState& s, PreTick pre_tick, void*
 void BulletWorld::serialize(const std::string& path) const {
   btDefaultSerializer ser;
   impl_->world.serialize(&ser);
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error(path + ": cannot write the Bullet snapshot");
-  const bool ok = std::fwrite(ser.getBufferPointer(), 1, ser.getCurrentBufferSize(), f) ==
-                  static_cast<std::size_t>(ser.getCurrentBufferSize());
-  if (std::fclose(f) != 0 || !ok) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error(path + ": cannot write the Bullet snapshot");
-  }
-  std::filesystem::rename(tmp, path);
+  // The bytes as they are; the writer renames a complete temporary into place.
+  io::write_text_atomically(path, std::string(reinterpret_cast<const char*>(ser.getBufferPointer()),
+                                              static_cast<std::size_t>(ser.getCurrentBufferSize())));
 }
 
-btDiscreteDynamicsWorld& BulletWorld::world() { return impl_->world; }
 btRigidBody& BulletWorld::body(int i) { return *impl_->bodies[i]; }
 btRigidBody& BulletWorld::part(int p) { return *impl_->parts[p]; }
-int BulletWorld::body_count() const { return static_cast<int>(impl_->bodies.size()); }
 
 }  // namespace millsim

@@ -15,7 +15,6 @@
 #include "model/state.hpp"
 
 class btRigidBody;
-class btDiscreteDynamicsWorld;
 
 namespace millsim {
 
@@ -42,10 +41,8 @@ class BulletWorld {
   // .bullet format, readable by btBulletWorldImporter; throws std::runtime_error on failure.
   void serialize(const std::string& path) const;
 
-  btDiscreteDynamicsWorld& world();
   btRigidBody& body(int i);
   btRigidBody& part(int p);
-  int body_count() const;
 
  private:
   struct Impl;

@@ -30,6 +30,7 @@ void hand_forces_to_bullet(const MillModel& m, const MillState& s, Workspace& ws
   const double dt = m.dt;
   const double g2 = m.gravity.squaredNorm();
   double kick = 0;
+  std::size_t k = 0;  // into ws.asymmetric, which lists the bodies of the last branch in order
   for (int i = 0; i < m.body_count(); ++i) {
     const BodyModel& b = m.bodies[i];
     Vec3 f = ws.f_n[i] + ws.f_t[i];
@@ -50,15 +51,10 @@ void hand_forces_to_bullet(const MillModel& m, const MillState& s, Workspace& ws
     }
     const Vec3 mb = s.q[i].conjugate() * torque;  // principal frame
     kick += 0.5 * dt * dt * mb.dot(mb.cwiseQuotient(b.principal));
-  }
-  // Asymmetric bodies: the spin energy right after the torque's kick, against which
-  // book_free_rotation() measures what the free rotation itself changed.
-  for (std::size_t k = 0; k < ws.asymmetric.size(); ++k) {
-    const int i = ws.asymmetric[k];
-    const BodyModel& b = m.bodies[i];
-    const Vec3 mb = s.q[i].conjugate() * (ws.m_n[i] + ws.m_t[i] + ws.m_r[i]);
+    // The spin energy right after the torque's kick, against which book_free_rotation()
+    // measures what the free rotation itself changed.
     const Vec3 wp = s.q[i].conjugate() * s.w[i] + dt * mb.cwiseQuotient(b.principal);
-    ws.spin_after_kick[k] = 0.5 * wp.dot(b.principal.cwiseProduct(wp));
+    ws.spin_after_kick[k++] = 0.5 * wp.dot(b.principal.cwiseProduct(wp));
   }
   ws.books.kick = kick;
 }

@@ -12,8 +12,7 @@ Workspace::Workspace(const MillModel& m)
   power.assign(n, 0.0);
   for (const auto& b : m.bodies) hot.push_back(BodyHot{b.mass, b.radius, b.rolling_inertia, b.material});
   for (int i = 0; i < m.body_count(); ++i) {
-    const Vec3& p = m.bodies[i].principal;
-    isotropic.push_back(p.maxCoeff() - p.minCoeff() <= 1e-12 * p.maxCoeff());
+    isotropic.push_back(m.bodies[i].isotropic());
     if (!isotropic.back() && !m.planar) asymmetric.push_back(i);
   }
   spin_after_kick.assign(asymmetric.size(), 0.0);

@@ -39,6 +39,13 @@ struct BodyModel {
   bool instrumented = false;
   std::optional<Vec3> start;  // m, given start position; otherwise placed
 
+  // Equal principal moments (a sphere): no gyroscopic term, and a turn about w is exact.
+  bool isotropic() const { return principal.maxCoeff() - principal.minCoeff() <= 1e-12 * principal.maxCoeff(); }
+  // The same shape in the same principal frame, so that one collision shape serves both.
+  bool same_geometry(const BodyModel& o) const {
+    return shape == o.shape && radius == o.radius && length == o.length && hull == o.hull && R_bp == o.R_bp;
+  }
+
   double bounding_radius() const {
     return shape == Shape::Cylinder ? std::sqrt(radius * radius + 0.25 * length * length) : radius;
   }
