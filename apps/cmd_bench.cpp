@@ -1,6 +1,6 @@
 // millsim bench: particle-timesteps per second of wall time with the drive on,
 // for lab-2d, lab-3d, and lab-3d lengthened to about 500 ... 20,000 balls, with
-// the share of each stage of the step. One core (the step is single-threaded).
+// the share of each stage of the step, on each of the thread counts asked for.
 #include <malloc.h>
 #include <unistd.h>
 
@@ -27,7 +27,8 @@ struct BenchArgs {
   std::vector<int> balls = {500, 1500, 5000, 20000};
   double settle = 1.0, warm = 0.3;
   long steps = 2000;
-  bool bullet = true;
+  std::vector<int> threads = {1};
+  bool bullet = true, lab = true, fan_walls = false;
   std::string json;
 };
 
@@ -38,6 +39,8 @@ struct Figure {
   double wall, rate;
   StageTimes times;
   double bytes_per_body;  // heap the state and workspace hold, after settling, per body
+  int threads;
+  double steps_per_build;  // timed steps per neighbour-list build (0: the backend keeps none)
 };
 
 // Bytes malloc has handed out and not taken back (small blocks and mmapped ones).
@@ -61,26 +64,30 @@ Figure measure(const std::string& name, MillModel m, const BenchArgs& a) {
   // they vanish as the charge grows.
   const double per_body = (heap_in_use() - heap0) / m.body_count();
   ws.times = StageTimes{};
+  const std::uint64_t builds0 = ws.detector->list_builds();
   const auto t0 = std::chrono::steady_clock::now();
   for (long k = 0; k < a.steps; ++k) step(m, s, ws);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::uint64_t builds = ws.detector->list_builds() - builds0;
   Figure f{name, m.body_count(), a.steps, wall, a.steps * static_cast<double>(m.body_count()) / wall, ws.times,
-           per_body};
+           per_body, m.threads, builds > 0 ? static_cast<double>(a.steps) / builds : 0.0};
   const double sum = f.times.detect + f.times.forces + f.times.integrate + f.times.account;
-  std::printf("%-22s %6d bodies  %9.3g particle-steps/s  %7.2f us/particle-step  "
-              "detect %4.1f%%  forces %4.1f%%  integrate %4.1f%%  books %4.1f%%  %5.0f B/body\n",
-              name.c_str(), f.bodies, f.rate, 1e6 / f.rate, 100 * f.times.detect / sum, 100 * f.times.forces / sum,
-              100 * f.times.integrate / sum, 100 * f.times.account / sum, f.bytes_per_body);
+  std::printf("%-22s %6d bodies %2d thr  %9.3g particle-steps/s  %7.3f us/particle-step  "
+              "detect %4.1f%%  forces %4.1f%%  integrate %4.1f%%  books %4.1f%%  %5.0f B/body  list every %.0f steps\n",
+              name.c_str(), f.bodies, f.threads, f.rate, 1e6 / f.rate, 100 * f.times.detect / sum,
+              100 * f.times.forces / sum, 100 * f.times.integrate / sum, 100 * f.times.account / sum, f.bytes_per_body,
+              f.steps_per_build);
   std::fflush(stdout);
   return f;
 }
 
 // lab-3d with the mill lengthened so that ~n balls keep the 30 % fill; its meshes
 // are written by the project's generator to a temporary folder.
-MillModel longer_lab3d(const std::string& scene, int n) {
+MillModel longer_lab3d(const std::string& scene, int n, bool fan_walls) {
   const double length = 0.3048 * n / 1475.0;
   LifterMillParams p;
   p.length = length;
+  p.fan_walls = fan_walls;
   const MillParts parts = make_lifter_mill(p);
   const auto dir = std::filesystem::temp_directory_path() / ("millsim-bench-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -98,13 +105,23 @@ MillModel longer_lab3d(const std::string& scene, int n) {
 int bench(const BenchArgs& a) {
   std::printf("millsim bench: %ld timed steps each after %.2f s of settling with the drive on\n", a.steps, a.settle);
   std::vector<Figure> figs;
-  figs.push_back(measure("lab-2d", load_scene(a.scenes + "/lab-2d.toml"), a));
-  figs.push_back(measure("lab-3d", load_scene(a.scenes + "/lab-3d.toml"), a));
-  if (a.bullet) {  // the same scene through Bullet's generic pipeline, as a baseline in the same run
-    figs.push_back(measure("lab-2d (bullet)", load_scene(a.scenes + "/lab-2d.toml", {"simulation.collision=\"bullet\""}), a));
-    figs.push_back(measure("lab-3d (bullet)", load_scene(a.scenes + "/lab-3d.toml", {"simulation.collision=\"bullet\""}), a));
+  auto measure_all = [&](const std::string& name, MillModel m) {
+    for (int t : a.threads) {
+      m.threads = t;
+      figs.push_back(measure(name, m, a));
+    }
+  };
+  if (a.lab) {
+    measure_all("lab-2d", load_scene(a.scenes + "/lab-2d.toml"));
+    measure_all("lab-3d", load_scene(a.scenes + "/lab-3d.toml"));
   }
-  for (int n : a.balls) figs.push_back(measure("lab-3d x" + std::to_string(n), longer_lab3d(a.scenes + "/lab-3d.toml", n), a));
+  if (a.bullet && a.lab) {  // the same scene through Bullet's generic pipeline, as a baseline in the same run
+    measure_all("lab-2d (bullet)", load_scene(a.scenes + "/lab-2d.toml", {"simulation.collision=\"bullet\""}));
+    measure_all("lab-3d (bullet)", load_scene(a.scenes + "/lab-3d.toml", {"simulation.collision=\"bullet\""}));
+  }
+  for (int n : a.balls)
+    measure_all("lab-3d x" + std::to_string(n) + (a.fan_walls ? " fan" : ""),
+                longer_lab3d(a.scenes + "/lab-3d.toml", n, a.fan_walls));
   if (!a.json.empty()) {
     std::ostringstream out;
     out << "[\n";
@@ -113,7 +130,8 @@ int bench(const BenchArgs& a) {
       out << "  {\"name\": \"" << f.name << "\", \"bodies\": " << f.bodies << ", \"steps\": " << f.steps
           << ", \"wall_s\": " << f.wall << ", \"particle_steps_per_s\": " << f.rate << ", \"detect_s\": "
           << f.times.detect << ", \"forces_s\": " << f.times.forces << ", \"integrate_s\": " << f.times.integrate
-          << ", \"books_s\": " << f.times.account << ", \"bytes_per_body\": " << f.bytes_per_body << "}" << (i + 1 < figs.size() ? "," : "") << "\n";
+          << ", \"books_s\": " << f.times.account << ", \"bytes_per_body\": " << f.bytes_per_body << ", \"threads\": " << f.threads
+          << ", \"steps_per_list_build\": " << f.steps_per_build << "}" << (i + 1 < figs.size() ? "," : "") << "\n";
     }
     out << "]\n";
     io::write_text_atomically(a.json, out.str());
@@ -132,6 +150,10 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--settle", a->settle, "Untimed settling before timing [s]");
   cmd->add_option("--json", a->json, "Also write the figures as JSON");
   cmd->add_flag("!--no-bullet", a->bullet, "Skip the Bullet-backend baselines");
+  cmd->add_flag("!--no-lab", a->lab, "Skip lab-2d and lab-3d themselves (only the --balls cases)");
+  cmd->add_option("--threads", a->threads, "Thread counts to measure each case with (simulation.threads)")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_flag("--fan-walls", a->fan_walls, "End walls of the --balls cases as fans from the axis (CAD style)");
   cmd->callback([a] { bench(*a); });
 }
 

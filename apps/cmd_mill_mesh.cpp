@@ -31,6 +31,8 @@ void add_mill_mesh_command(CLI::App& app) {
   cmd->add_option("--first-lifter", params->first_lifter_deg,
                   "Polar angle of the first lifter's leading foot, from +x toward +y [deg]")
       ->capture_default_str();
+  cmd->add_flag("--fan-walls", params->fan_walls,
+                "End walls as fans of --segments slivers from the axis, as CAD tools export them (default: a grid)");
   cmd->add_option("--out", *out_dir, "Output directory [path]; gets shell.stl, back.stl, front.stl")->required();
 
   cmd->callback([params, out_dir] {

@@ -46,7 +46,12 @@ Verdict judge(const LedgerTrace& tr, bool rolling_must_increase = true) {
     if (i == 0 || !v.decreasing.empty()) continue;
     const auto& p = tr.rows[i - 1];
     if (r.diss_n < p.diss_n) v.decreasing = "normal at t = " + std::to_string(r.t);
-    else if (r.diss_t < p.diss_t) v.decreasing = "tangential at t = " + std::to_string(r.t);
+    // The tangential book over ten samples: within one, a sliding contact's
+    // kt xi_new.(xi_trial - xi_new)/dt is negative when its dashpot pulls against the
+    // slip (docs/numerics.md, Energy ledger), and a 10 ms interval can end below its start.
+    else if (i >= 10 && r.diss_t < tr.rows[i - 10].diss_t)
+      v.decreasing = "tangential at t = " + std::to_string(r.t) + " by " + std::to_string(tr.rows[i - 10].diss_t - r.diss_t) +
+                     " J over ten samples";
     else if (rolling_must_increase && r.diss_r < p.diss_r) v.decreasing = "rolling at t = " + std::to_string(r.t);
   }
   return v;

@@ -146,6 +146,30 @@ TEST(LifterMill, EveryPartFacesIntoTheMill) {
   }
 }
 
+// CAD-style end walls (the benchmark's user mesh): a fan of `segments` slivers from
+// the axis, facing into the mill, covering the regular polygon of radius 1.02 R.
+TEST(LifterMill, FanWallsAreSliversFromTheAxisFacingIn) {
+  LifterMillParams p;
+  p.fan_walls = true;
+  p.segments = 120;
+  const MillParts parts = make_lifter_mill(p);
+  for (const TriangleMesh* wall : {&parts.back, &parts.front}) {
+    ASSERT_EQ(wall->triangles.size(), 120u);
+    double area = 0;
+    for (std::size_t t = 0; t < wall->triangles.size(); ++t) {
+      EXPECT_EQ(wall->vertices[wall->triangles[t][0]].head<2>().norm(), 0.0);  // every sliver starts at the axis
+      area += wall->area(t);
+    }
+    const double rim = 1.02 * p.inner_radius;
+    EXPECT_NEAR(area, 0.5 * 120 * rim * rim * std::sin(2 * kPi / 120), 1e-9);
+  }
+  for (std::size_t t = 0; t < parts.back.triangles.size(); ++t) {
+    EXPECT_NEAR(parts.back.normal(t).z(), 1.0, 1e-12);
+    EXPECT_NEAR(parts.front.normal(t).z(), -1.0, 1e-12);
+    EXPECT_EQ(parts.front.vertices[parts.front.triangles[t][0]].z(), p.length);
+  }
+}
+
 TEST(LifterMill, ZeroAngleLeadingFaceIsRadialWithApexAtRMinusH) {
   LifterMillParams p;
   p.first_lifter_deg = 3;

@@ -1,22 +1,29 @@
 // Analytic backend for spheres and cylinders. Body pairs come from a uniform
 // cell list (the standard DEM neighbour search, O(N), where Bullet's dynamic tree
-// grows faster than N at 20,000 balls: docs/notes/bullet-at-dem-scale.md).
-// Body-mesh pairs use Bullet's BVH of each part, queried in the mill frame, then
-// a closed-form test against each candidate triangle (cylinder_contact.hpp for
-// cylinders). Closed forms give a cylinder's line contact its two ends exactly,
-// where GJK's manifolds rock it from end to end (tests/test_cylinder_contact.cpp).
+// grows faster than N at 20,000 balls: docs/notes/bullet-at-dem-scale.md), kept
+// as a Verlet list: every pair and every mesh triangle within reach plus a skin,
+// rebuilt only when some body has moved more than half the skin since (in the
+// world frame for pairs, in the mill frame for triangles), so no contact can
+// appear that the list does not hold. Mesh candidates come from Bullet's BVH of
+// each part, queried in the mill frame; each step tests them in closed form
+// (cylinder_contact.hpp for cylinders). Closed forms give a cylinder's line
+// contact its two ends exactly, where GJK's manifolds rock it from end to end
+// (tests/test_cylinder_contact.cpp).
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <cstdint>
 
 #include "collision/bullet_convert.hpp"
 #include "collision/closest_point.hpp"
 #include "collision/cylinder_contact.hpp"
 #include "collision/detector.hpp"
-#include "collision/mesh_bvh.hpp"
+#include "collision/liner_part.hpp"
+#include "core/parallel.hpp"
 
 namespace millsim {
 namespace {
+
+
 
 // Mill-frame rotation by the mill angle (world = R(theta) mill).
 struct Rot {
@@ -25,110 +32,23 @@ struct Rot {
   Vec3 to_mill(const Vec3& u) const { return Vec3(cs * u.x() + sn * u.y(), -sn * u.x() + cs * u.y(), u.z()); }
 };
 
-
-// A ridge of a mesh part seen from the charge (a lifter's apex): where a cylinder's
-// side can touch without either face's test seeing it.
-struct ConvexEdge {
-  Vec3 e0, e1, na, nb;
+// Collects the triangles of a part whose bounds overlap a query box.
+struct TriangleList final : btTriangleCallback {
+  std::vector<int> found;
+  void processTriangle(btVector3*, int, int index) override { found.push_back(index); }
 };
 
-struct Part {
-  std::unique_ptr<MeshBvh> bvh;
-  double rho_min, z_lo, z_hi;                     // m, nearest approach to the axis; axial extent
-  std::vector<std::vector<ConvexEdge>> edges;     // per triangle, each ridge listed once
-};
-
-double distance_to_axis(const Vec3& p0, const Vec3& p1, const Vec3& p2) {
-  const Eigen::Vector2d p[3] = {{p0.x(), p0.y()}, {p1.x(), p1.y()}, {p2.x(), p2.y()}};
-  auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& w) { return u.x() * w.y() - u.y() * w.x(); };
-  const double c0 = cross(p[1] - p[0], -p[0]), c1 = cross(p[2] - p[1], -p[1]), c2 = cross(p[0] - p[2], -p[2]);
-  if ((c0 >= 0 && c1 >= 0 && c2 >= 0) || (c0 <= 0 && c1 <= 0 && c2 <= 0)) return 0;
-  auto seg = [](const Eigen::Vector2d& a, const Eigen::Vector2d& c) {
-    const Eigen::Vector2d ac = c - a;
-    const double l2 = ac.squaredNorm();
-    const double t = l2 > 0 ? std::clamp(-a.dot(ac) / l2, 0.0, 1.0) : 0.0;
-    return (a + t * ac).norm();
-  };
-  return std::min({seg(p[0], p[1]), seg(p[1], p[2]), seg(p[2], p[0])});
+// One-sided: a triangle only pushes spheres whose centre is on its inner side.
+void sphere_triangle(const Vec3& c, double r, int a, int b, const std::array<Vec3, 3>& t, const Vec3& normal,
+                     const Rot& rot, std::vector<RawContact>& out) {
+  const Vec3 p = closest_point_on_triangle(c, t[0], t[1], t[2]);
+  const Vec3 d = c - p;
+  const double d2 = d.squaredNorm();
+  if (d2 >= r * r || d.dot(normal) <= 0) return;
+  const double dist = std::sqrt(d2);
+  const Vec3 n = dist > 0 ? Vec3(d / dist) : normal;
+  out.push_back(RawContact{a, b, rot.to_world(p), rot.to_world(n), r - dist});
 }
-
-Part make_part(const TriangleMesh& mesh) {
-  Part part;
-  part.bvh = std::make_unique<MeshBvh>(mesh);
-  part.rho_min = 1e300;
-  part.z_lo = 1e300;
-  part.z_hi = -1e300;
-  for (const auto& t : mesh.triangles) {
-    part.rho_min = std::min(part.rho_min, distance_to_axis(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]));
-    for (int k = 0; k < 3; ++k) {
-      part.z_lo = std::min(part.z_lo, mesh.vertices[t[k]].z());
-      part.z_hi = std::max(part.z_hi, mesh.vertices[t[k]].z());
-    }
-  }
-  // Shared edges whose neighbouring face bends away from the charge.
-  part.edges.resize(mesh.triangles.size());
-  std::map<std::pair<int, int>, int> first;
-  for (int t = 0; t < static_cast<int>(mesh.triangles.size()); ++t)
-    for (int k = 0; k < 3; ++k) {
-      const int v0 = mesh.triangles[t][k], v1 = mesh.triangles[t][(k + 1) % 3];
-      const auto key = std::minmax(v0, v1);
-      auto it = first.find(key);
-      if (it == first.end()) {
-        first[key] = t;
-        continue;
-      }
-      const int u = it->second;
-      const Vec3 nu = mesh.normal(u), nt = mesh.normal(t);
-      int far = 0;
-      for (int j = 0; j < 3; ++j)
-        if (mesh.triangles[t][j] != v0 && mesh.triangles[t][j] != v1) far = mesh.triangles[t][j];
-      const double bend = (mesh.vertices[far] - mesh.vertices[v0]).dot(nu);
-      if (bend < -1e-9 * (mesh.vertices[v1] - mesh.vertices[v0]).norm() && nu.dot(nt) < 0.9999)
-        part.edges[u].push_back(ConvexEdge{mesh.vertices[v0], mesh.vertices[v1], nu, nt});
-    }
-  return part;
-}
-
-struct SphereQuery final : btTriangleCallback {
-  Vec3 c;  // centre, mill frame
-  double r = 0;
-  int a = 0, b = 0;
-  Rot rot;
-  const std::vector<Vec3>* normals = nullptr;
-  std::vector<RawContact>* out = nullptr;
-
-  void processTriangle(btVector3* t, int, int index) override {
-    const Vec3 p = closest_point_on_triangle(c, from_bt(t[0]), from_bt(t[1]), from_bt(t[2]));
-    const Vec3 d = c - p;
-    const double d2 = d.squaredNorm();
-    // One-sided: a triangle only pushes spheres whose centre is on its inner side.
-    if (d2 >= r * r || d.dot((*normals)[index]) <= 0) return;
-    const double dist = std::sqrt(d2);
-    const Vec3 n = dist > 0 ? Vec3(d / dist) : (*normals)[index];
-    out->push_back(RawContact{a, b, rot.to_world(p), rot.to_world(n), r - dist});
-  }
-};
-
-struct CylinderQuery final : btTriangleCallback {
-  Vec3 c, axis;  // mill frame
-  double h = 0, r = 0;
-  int a = 0, b = 0;
-  Rot rot;
-  const Part* part = nullptr;
-  std::vector<RawContact>* out = nullptr;
-
-  void processTriangle(btVector3* t, int, int index) override {
-    const Vec3& n = part->bvh->normals()[index];
-    cylinder_triangle(c, axis, h, r, from_bt(t[0]), from_bt(t[1]), from_bt(t[2]), n, [&](const Contact2& k) {
-      out->push_back(RawContact{a, b, rot.to_world(k.point), rot.to_world(k.normal), k.depth});
-    });
-    for (const ConvexEdge& e : part->edges[index]) {
-      Contact2 k;
-      if (cylinder_edge(c, axis, h, r, e.e0, e.e1, e.na, e.nb, k))
-        out->push_back(RawContact{a, b, rot.to_world(k.point), rot.to_world(k.normal), k.depth});
-    }
-  }
-};
 
 class AnalyticDetector final : public CollisionDetector {
   // This step's geometry of one body, world frame.
@@ -142,22 +62,31 @@ class AnalyticDetector final : public CollisionDetector {
     double r;
     int id;
   };
+  struct Candidate {
+    int part, tri;
+  };
+  // Items per block of the threaded loops (core/parallel.hpp); any value gives the same output.
+  static constexpr std::size_t kBodiesPerBlock = 256;
 
  public:
-  explicit AnalyticDetector(const MillModel& m) {
-    for (const auto& part : m.parts) parts_.push_back(make_part(part.mesh));
+  explicit AnalyticDetector(const MillModel& m) : threads_(m.threads) {
+    for (const auto& part : m.parts) parts_.push_back(make_liner_part(part.mesh));
     // Cell size: the largest bounding diameter among bodies no larger than 1.5x the
-    // typical one; bigger bodies (an instrumented ball) are tested against all.
+    // typical one, plus the skin; bigger bodies (an instrumented ball) are tested
+    // against the charge through their own lists.
     std::vector<double> d;
     for (const auto& b : m.bodies) d.push_back(2 * b.bounding_radius());
     std::vector<double> sorted = d;
     std::sort(sorted.begin(), sorted.end());
     const double median = sorted.empty() ? 1.0 : sorted[sorted.size() / 2];
+    double dmax = 0;
     for (int i = 0; i < m.body_count(); ++i) {
       (d[i] <= 1.5 * median ? small_ : large_).push_back(i);
-      if (d[i] <= 1.5 * median) cell_ = std::max(cell_, d[i]);
+      if (d[i] <= 1.5 * median) dmax = std::max(dmax, d[i]);
       has_cylinders_ |= m.bodies[i].shape == Shape::Cylinder;
     }
+    skin_ = m.neighbour_skin >= 0 ? m.neighbour_skin : kDefaultSkin * median;
+    cell_ = dmax + skin_;
     if (cell_ <= 0) cell_ = median > 0 ? median : 1.0;
     prim_.resize(m.bodies.size());
     for (int i = 0; i < m.body_count(); ++i) {
@@ -169,20 +98,84 @@ class AnalyticDetector final : public CollisionDetector {
       p.h = 0.5 * b.length;
       axis_p_.push_back(b.R_bp.transpose() * Vec3::UnitY());  // the body-frame y axis, principal frame
     }
+    x_built_.assign(m.bodies.size(), Vec3::Zero());
+    xm_built_ = xm_ = x_built_;
   }
+
+  // The skin as a fraction of the typical bounding diameter, when the scene gives none:
+  // lab-3d's balls then rebuild every 50 to 100 steps (docs/performance.md, Neighbour list).
+  static constexpr double kDefaultSkin = 0.1;
 
   void detect(const MillModel& m, const MillState& s, std::vector<RawContact>& out) override {
-    for (int i = 0; i < m.body_count(); ++i) {
-      Primitive& p = prim_[i];
-      p.c = s.x[i];
-      if (p.cylinder) p.axis = s.q[i] * axis_p_[i];
+    rot_ = Rot{std::cos(s.mill_angle), std::sin(s.mill_angle)};
+    const std::size_t n = prim_.size();
+    for_blocks(n, kBodiesPerBlock, threads_, [&](std::size_t, std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i) {
+        Primitive& p = prim_[i];
+        p.c = s.x[i];
+        if (p.cylinder) p.axis = s.q[i] * axis_p_[i];
+        xm_[i] = rot_.to_mill(p.c);
+      }
+    });
+    (void)m;
+    if (stale()) rebuild();
+    for_blocks(order_.size(), kBodiesPerBlock, threads_, [&](std::size_t, std::size_t k0, std::size_t k1) {
+      for (std::size_t k = k0; k < k1; ++k) packed_[k].x = prim_[order_[k]].c;
+    });
+    // Pairs of the charge, then the large bodies' pairs, then every body against the mesh:
+    // each block writes its own list and the lists join in block order.
+    const std::size_t pair_blocks = block_count(order_.size(), kBodiesPerBlock);
+    const std::size_t mesh_blocks = block_count(n, kBodiesPerBlock);
+    if (threads_ <= 1) {
+      pairs(0, order_.size(), out);
+      large_pairs(out);
+      mesh_pairs(0, n, out);
+      return;
     }
-    body_pairs(out);
-    large_pairs(out);
-    mesh_pairs(s, out);
+    blocks_.resize(pair_blocks + mesh_blocks + 1);
+    for (auto& b : blocks_) b.clear();
+    for_blocks(order_.size(), kBodiesPerBlock, threads_,
+               [&](std::size_t k, std::size_t p0, std::size_t p1) { pairs(p0, p1, blocks_[k]); });
+    large_pairs(blocks_[pair_blocks]);
+    for_blocks(n, kBodiesPerBlock, threads_,
+               [&](std::size_t k, std::size_t i0, std::size_t i1) { mesh_pairs(i0, i1, blocks_[pair_blocks + 1 + k]); });
+    std::size_t total = out.size();
+    for (const auto& b : blocks_) total += b.size();
+    out.reserve(total);
+    for (const auto& b : blocks_) out.insert(out.end(), b.begin(), b.end());
   }
 
+  std::uint64_t list_builds() const override { return builds_; }
+
  private:
+  // The list holds every contact of this step while no body has moved more than half
+  // the skin since it was built: two bodies then closed in by less than the skin. A
+  // position gone non-finite always rebuilds (and finds no pairs; the health watch reports it).
+  bool stale() {
+    if (!built_) return true;
+    const double lim = 0.25 * skin_ * skin_;
+    moved_.assign(block_count(prim_.size(), kBodiesPerBlock), 0);
+    for_blocks(prim_.size(), kBodiesPerBlock, threads_, [&](std::size_t k, std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i)
+        if (!((prim_[i].c - x_built_[i]).squaredNorm() <= lim) || !((xm_[i] - xm_built_[i]).squaredNorm() <= lim)) {
+          moved_[k] = 1;
+          return;
+        }
+    });
+    return std::find(moved_.begin(), moved_.end(), 1) != moved_.end();
+  }
+
+  void rebuild() {
+    ++builds_;
+    for (std::size_t i = 0; i < prim_.size(); ++i) {
+      x_built_[i] = prim_[i].c;
+      xm_built_[i] = xm_[i];
+    }
+    built_ = build_pair_list();
+    build_large_list();
+    build_mesh_list();
+  }
+
   void touch(const Packed& p, const Packed& q, std::vector<RawContact>& out) const {
     const Vec3 d = p.x - q.x;
     const double d2 = d.squaredNorm(), rr = p.r + q.r;
@@ -225,15 +218,20 @@ class AnalyticDetector final : public CollisionDetector {
     if (hit) out.push_back(RawContact{a, b, c.point, c.normal, c.depth});
   }
 
-  void body_pairs(std::vector<RawContact>& out) {
-    if (small_.size() < 2) return;
+  // The cell list of the charge at this step's positions, walked once to list every
+  // pair closer than their bounds plus the skin, each under its first body in cell order.
+  bool build_pair_list() {
+    order_.clear();
+    packed_.clear();
+    pair_start_.assign(1, 0);
+    pair_q_.clear();
+    if (small_.empty()) return true;
     Vec3 lo = prim_[small_[0]].c, hi = lo;
     for (int i : small_) {
       lo = lo.cwiseMin(prim_[i].c);
       hi = hi.cwiseMax(prim_[i].c);
     }
-    // A state gone non-finite has no pairs to find; the health watch reports it.
-    if (!(lo.allFinite() && hi.allFinite())) return;
+    if (!(lo.allFinite() && hi.allFinite())) return false;
     double cell = cell_;
     int nx, ny, nz;
     // Bodies far outside the mill must not make the grid huge: coarsen instead, counting
@@ -261,88 +259,154 @@ class AnalyticDetector final : public CollisionDetector {
     }
     for (std::size_t c = 0; c < ncell; ++c) start_[c + 1] += start_[c];
     // Positions and radii copied in cell order: the pair loops then read memory in sequence.
+    order_.resize(small_.size());
     packed_.resize(small_.size());
     fill_ = start_;
     for (std::size_t k = 0; k < small_.size(); ++k) {
       const int i = small_[k];
-      packed_[fill_[cell_of_[k]]++] = Packed{prim_[i].c, prim_[i].bound, i};
+      const std::size_t slot = fill_[cell_of_[k]]++;
+      order_[slot] = i;
+      packed_[slot] = Packed{prim_[i].c, prim_[i].bound, i};
     }
-    // Half-shell stencil: each neighbouring cell pair is visited once.
+    // Half-shell stencil: each neighbouring cell pair is visited once, and every
+    // neighbour cell comes later in cell order, so each pair sits under its first body.
     static const int stencil[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1},
                                        {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},
                                        {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
+    auto near = [&](std::size_t p, std::size_t q) {
+      const double reach = packed_[p].r + packed_[q].r + skin_;
+      if ((packed_[p].x - packed_[q].x).squaredNorm() < reach * reach) pair_q_.push_back(static_cast<std::uint32_t>(q));
+    };
     for (int iz = 0; iz < nz; ++iz)
       for (int iy = 0; iy < ny; ++iy)
         for (int ix = 0; ix < nx; ++ix) {
           const std::size_t c = (static_cast<std::size_t>(iz) * ny + iy) * nx + ix;
-          const std::size_t b0 = start_[c], b1 = start_[c + 1];
-          if (b0 == b1) continue;
-          for (std::size_t p = b0; p < b1; ++p)
-            for (std::size_t q = p + 1; q < b1; ++q) touch(packed_[p], packed_[q], out);
-          for (const auto& o : stencil) {
-            const int jx = ix + o[0], jy = iy + o[1], jz = iz + o[2];
-            if (jx < 0 || jy < 0 || jz < 0 || jx >= nx || jy >= ny || jz >= nz) continue;
-            const std::size_t cn = (static_cast<std::size_t>(jz) * ny + jy) * nx + jx;
-            for (std::size_t p = b0; p < b1; ++p)
-              for (std::size_t q = start_[cn]; q < start_[cn + 1]; ++q) touch(packed_[p], packed_[q], out);
+          for (std::size_t p = start_[c]; p < start_[c + 1]; ++p) {
+            for (std::size_t q = p + 1; q < start_[c + 1]; ++q) near(p, q);
+            for (const auto& o : stencil) {
+              const int jx = ix + o[0], jy = iy + o[1], jz = iz + o[2];
+              if (jx < 0 || jy < 0 || jz < 0 || jx >= nx || jy >= ny || jz >= nz) continue;
+              const std::size_t cn = (static_cast<std::size_t>(jz) * ny + jy) * nx + jx;
+              for (std::size_t q = start_[cn]; q < start_[cn + 1]; ++q) near(p, q);
+            }
+            pair_start_.push_back(static_cast<std::uint32_t>(pair_q_.size()));
           }
         }
+    return true;
   }
 
-  void large_pairs(std::vector<RawContact>& out) const {
+  void build_large_list() {
+    large_start_.assign(1, 0);
+    large_j_.clear();
     for (std::size_t k = 0; k < large_.size(); ++k) {
-      for (int j : small_) touch_general(large_[k], j, out);
-      for (std::size_t l = k + 1; l < large_.size(); ++l) touch_general(large_[k], large_[l], out);
+      const Primitive& L = prim_[large_[k]];
+      for (int j : small_) {
+        const double reach = L.bound + prim_[j].bound + skin_;
+        if ((L.c - prim_[j].c).squaredNorm() < reach * reach) large_j_.push_back(j);
+      }
+      for (std::size_t l = k + 1; l < large_.size(); ++l) large_j_.push_back(large_[l]);
+      large_start_.push_back(static_cast<std::uint32_t>(large_j_.size()));
     }
   }
 
-  void mesh_pairs(const MillState& s, std::vector<RawContact>& out) {
+  void build_mesh_list() {
+    const std::size_t n = prim_.size();
+    cand_start_.assign(n + 1, 0);
+    cand_.clear();
     if (parts_.empty()) return;
-    Rot rot{std::cos(s.mill_angle), std::sin(s.mill_angle)};
-    SphereQuery sq;
-    CylinderQuery cq;
-    sq.rot = cq.rot = rot;
-    sq.out = cq.out = &out;
-    for (int i = 0; i < static_cast<int>(prim_.size()); ++i) {
+    // Found block by block (the BVH walks are most of a rebuild), joined in body order.
+    const std::size_t nb = block_count(n, kBodiesPerBlock);
+    std::vector<std::vector<Candidate>> found(nb);
+    std::vector<std::uint32_t> count(n, 0);
+    for_blocks(n, kBodiesPerBlock, threads_, [&](std::size_t k, std::size_t i0, std::size_t i1) {
+      TriangleList list;
+      for (std::size_t i = i0; i < i1; ++i) {
+        const Vec3& c = xm_[i];
+        const double reach = prim_[i].bound + skin_;
+        const btVector3 lo(c.x() - reach, c.y() - reach, c.z() - reach);
+        const btVector3 hi(c.x() + reach, c.y() + reach, c.z() + reach);
+        for (std::size_t p = 0; p < parts_.size(); ++p) {
+          if (!parts_[p].may_touch(c, reach)) continue;
+          list.found.clear();
+          parts_[p].bvh->shape()->processAllTriangles(&list, lo, hi);
+          // Boxes overlap for far more triangles than come near (a CAD end wall's slivers
+          // from the axis have boxes as large as the wall): keep those truly within reach.
+          for (int t : list.found) {
+            const auto& v = parts_[p].triangles[t];
+            if ((closest_point_on_triangle(c, v[0], v[1], v[2]) - c).squaredNorm() >= reach * reach) continue;
+            found[k].push_back(Candidate{static_cast<int>(p), t});
+            ++count[i];
+          }
+        }
+      }
+    });
+    for (std::size_t i = 0; i < n; ++i) cand_start_[i + 1] = cand_start_[i] + count[i];
+    cand_.reserve(cand_start_[n]);
+    for (const auto& f : found) cand_.insert(cand_.end(), f.begin(), f.end());
+  }
+
+  void pairs(std::size_t p0, std::size_t p1, std::vector<RawContact>& out) const {
+    for (std::size_t p = p0; p < p1; ++p)
+      for (std::uint32_t k = pair_start_[p]; k < pair_start_[p + 1]; ++k) touch(packed_[p], packed_[pair_q_[k]], out);
+  }
+
+  void large_pairs(std::vector<RawContact>& out) const {
+    for (std::size_t k = 0; k < large_.size(); ++k)
+      for (std::uint32_t l = large_start_[k]; l < large_start_[k + 1]; ++l) touch_general(large_[k], large_j_[l], out);
+  }
+
+  // Each body against its candidate triangles, part by part (a pair's points stay together).
+  void mesh_pairs(std::size_t i0, std::size_t i1, std::vector<RawContact>& out) const {
+    for (std::size_t i = i0; i < i1; ++i) {
+      const std::uint32_t k0 = cand_start_[i], k1 = cand_start_[i + 1];
+      if (k0 == k1) continue;
       const Primitive& pr = prim_[i];
-      const Vec3 c = rot.to_mill(pr.c);
-      const double reach = pr.bound;
-      const btVector3 lo(c.x() - reach, c.y() - reach, c.z() - reach);
-      const btVector3 hi(c.x() + reach, c.y() + reach, c.z() + reach);
-      const double rho = std::hypot(c.x(), c.y());
-      for (std::size_t p = 0; p < parts_.size(); ++p) {
-        const Part& part = parts_[p];
-        if (rho + reach <= part.rho_min || c.z() + reach <= part.z_lo || c.z() - reach >= part.z_hi) continue;
-        const int b = -1 - static_cast<int>(p);
+      const Vec3& c = xm_[i];
+      const Vec3 axis = pr.cylinder ? rot_.to_mill(pr.axis) : Vec3::UnitZ();
+      for (std::uint32_t k = k0; k < k1; ++k) {
+        const LinerPart& part = parts_[cand_[k].part];
+        const int t = cand_[k].tri;
+        const int a = static_cast<int>(i), b = -1 - cand_[k].part;
+        const std::array<Vec3, 3>& tri = part.triangles[t];
+        const Vec3& n = part.bvh->normals()[t];
         if (!pr.cylinder) {
-          sq.c = c;
-          sq.r = pr.r;
-          sq.a = i;
-          sq.b = b;
-          sq.normals = &part.bvh->normals();
-          part.bvh->shape()->processAllTriangles(&sq, lo, hi);
-        } else {
-          cq.c = c;
-          cq.axis = rot.to_mill(pr.axis);
-          cq.h = pr.h;
-          cq.r = pr.r;
-          cq.a = i;
-          cq.b = b;
-          cq.part = &part;
-          part.bvh->shape()->processAllTriangles(&cq, lo, hi);
+          sphere_triangle(c, pr.r, a, b, tri, n, rot_, out);
+          continue;
+        }
+        cylinder_triangle(c, axis, pr.h, pr.r, tri[0], tri[1], tri[2], n, [&](const Contact2& q) {
+          out.push_back(RawContact{a, b, rot_.to_world(q.point), rot_.to_world(q.normal), q.depth});
+        });
+        for (const ConvexEdge& e : part.edges[t]) {
+          Contact2 q;
+          if (cylinder_edge(c, axis, pr.h, pr.r, e.e0, e.e1, e.na, e.nb, q))
+            out.push_back(RawContact{a, b, rot_.to_world(q.point), rot_.to_world(q.normal), q.depth});
         }
       }
     }
   }
 
-  std::vector<Part> parts_;
-  double cell_ = 0;
+  int threads_ = 1;
+  std::vector<LinerPart> parts_;
+  double cell_ = 0, skin_ = 0;
   bool has_cylinders_ = false;
   std::vector<int> small_, large_;
   std::vector<Primitive> prim_;
   std::vector<Vec3> axis_p_;
+  Rot rot_;
+  // The list and where each body was when it was built (world and mill frame).
+  bool built_ = false;
+  std::uint64_t builds_ = 0;
+  std::vector<Vec3> x_built_, xm_built_, xm_;
   std::vector<std::size_t> start_, fill_, cell_of_;
-  std::vector<Packed> packed_;
+  std::vector<int> order_;                         // cell order at the build -> body
+  std::vector<Packed> packed_;                     // this step's positions, in that order
+  std::vector<std::uint32_t> pair_start_, pair_q_;  // per packed body, the later ones near it
+  std::vector<std::uint32_t> large_start_;
+  std::vector<int> large_j_;
+  std::vector<std::uint32_t> cand_start_;          // per body, its candidate triangles
+  std::vector<Candidate> cand_;
+  std::vector<std::vector<RawContact>> blocks_;
+  std::vector<char> moved_;
 };
 
 }  // namespace

@@ -3,6 +3,7 @@
 // and never a Bullet type. Two backends: Bullet's full pipeline (GJK/EPA, any
 // convex shape), and the analytic one for spheres and cylinders (cell list for
 // body pairs, Bullet's BVH of the mill mesh, closed-form narrowphase).
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -19,6 +20,8 @@ class CollisionDetector {
   // order that depends only on the state (determinism), the points of one pair
   // next to each other.
   virtual void detect(const MillModel& m, const MillState& s, std::vector<RawContact>& out) = 0;
+  // How many times the backend rebuilt its neighbour list (0: it keeps none).
+  virtual std::uint64_t list_builds() const { return 0; }
 };
 
 std::unique_ptr<CollisionDetector> make_bullet_detector(const MillModel& m);

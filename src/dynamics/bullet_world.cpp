@@ -7,11 +7,14 @@
 
 #include "collision/bullet_convert.hpp"
 #include "collision/mesh_bvh.hpp"
+#include "core/parallel.hpp"
 #include "dynamics/rigid_rotation.hpp"
 #include "io/atomic_text.hpp"
 
 namespace millsim {
 namespace {
+
+constexpr std::size_t kBodiesPerBlock = 256;
 
 // What the contact layer hands the bodies for one tick, and where the tick's
 // result goes: read and written inside Bullet's own passes over the bodies, so
@@ -24,6 +27,7 @@ struct TickIo {
   std::vector<Vec3> principal;    // kg m^2, per body
   std::vector<char> split;        // per body: asymmetric, turned by the splitting
   bool planar = false;
+  int threads = 1;
   // The state as the last tick wrote it: a tick hands Bullet only the bodies whose
   // state someone else changed since (a test, a start file), so a plain run never
   // round-trips an attitude through a quaternion.
@@ -64,8 +68,14 @@ class VelocityUpdate final : public btConstraintSolver {
   btScalar solveGroup(btCollisionObject** bodies, int n, btPersistentManifold**, int, btTypedConstraint**, int,
                       const btContactSolverInfo& info, btIDebugDraw*, btDispatcher*) override {
     const btScalar dt = info.m_timeStep;
-    for (int i = 0; i < n; ++i) {
-      btRigidBody& b = *static_cast<btRigidBody*>(bodies[i]);
+    // Each body on its own: any split over threads gives the same bytes.
+    for_blocks(static_cast<std::size_t>(n), kBodiesPerBlock, io->threads, [&](std::size_t, std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i) update(*static_cast<btRigidBody*>(bodies[i]), i, dt);
+    });
+    return 0;
+  }
+  void update(btRigidBody& b, std::size_t i, btScalar dt) const {
+    {
       io->take_changes(b, i);
       b.clearForces();
       b.applyCentralForce(to_bt(io->force[i]) + io->weight[i]);
@@ -78,7 +88,6 @@ class VelocityUpdate final : public btConstraintSolver {
         b.integrateVelocities(dt);
       }
     }
-    return 0;
   }
   void reset() override {}
   btConstraintSolverType getSolverType() const override { return BT_SEQUENTIAL_IMPULSE_SOLVER; }
@@ -123,9 +132,13 @@ class MillDynamicsWorld final : public btDiscreteDynamicsWorld {
   // new state is copied out to the MillState while it is in cache.
   void integrateTransforms(btScalar dt) override {
     MillState& s = *io->state;
+    for_blocks(dynamic.size(), kBodiesPerBlock, io->threads, [&](std::size_t, std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i) advance(*static_cast<btRigidBody*>(dynamic[i]), i, dt, s);
+    });
+  }
+  void advance(btRigidBody& b, std::size_t i, btScalar dt, MillState& s) const {
     const std::vector<Vec3>& principal = io->principal;
-    for (std::size_t i = 0; i < dynamic.size(); ++i) {
-      btRigidBody& b = *static_cast<btRigidBody*>(dynamic[i]);
+    {
       if (io->split[i]) {
         const btTransform& t = b.getCenterOfMassTransform();
         btQuaternion bq;
@@ -287,6 +300,7 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>(m.dr
     w.io.weight.push_back(to_bt(Vec3(b.mass * m.gravity)));
   }
   w.io.planar = m.planar;
+  w.io.threads = m.threads;
   force.assign(m.bodies.size(), Vec3::Zero());
   moment = force;
   const double nan = std::numeric_limits<double>::quiet_NaN();

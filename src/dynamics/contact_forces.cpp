@@ -1,129 +1,205 @@
 // Stage 2: for each contact, the shared kinematics record, the history carried
 // from the last step, the contact law, and the forces and moments booked on
-// both bodies (split by sub-model for the energy books), on the mill as a whole
-// and on each of its parts.
+// both bodies, on the mill as a whole and on each of its parts.
+//
+// Threads: the contacts are evaluated block by block (each writes only its own
+// contact, its own next history entry and its block's partial sums), then each
+// body gathers its contacts' loads in contact order. Every sum is therefore
+// taken in an order fixed by the state alone: the same bytes for any thread count
+// (docs/numerics.md, Threads).
+#include "core/parallel.hpp"
 #include "dynamics/stages.hpp"
 
 namespace millsim {
+namespace {
+
+// Contacts per block of the evaluation pass: fixes the order of the books' partial sums.
+constexpr std::size_t kContactsPerBlock = 512;
+constexpr std::size_t kBodiesPerBlock = 256;
+
+void evaluate(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, Workspace::BlockSums& sum) {
+  Contact& c = s.contacts[ci];
+  const Workspace::BodyHot& A = ws.hot[c.a];
+  const Vec3 w_mill = Vec3(0, 0, s.mill_omega);
+  ContactKinematics k;
+  k.n = c.normal;
+  k.delta = c.delta;
+  k.dt = m.dt;
+  k.ra = c.point - s.x[c.a];
+  const Vec3 va = s.v[c.a] + s.w[c.a].cross(k.ra);
+  Vec3 vb, wb;
+  int mat_b;
+  if (c.b >= 0) {
+    const Workspace::BodyHot& B = ws.hot[c.b];
+    k.rb = c.point - s.x[c.b];
+    vb = s.v[c.b] + s.w[c.b].cross(k.rb);
+    wb = s.w[c.b];
+    k.m_eff = A.mass * B.mass / (A.mass + B.mass);
+    k.r_eff = A.radius * B.radius / (A.radius + B.radius);
+    k.i_eff = 1.0 / (1.0 / A.rolling_inertia + 1.0 / B.rolling_inertia);
+    mat_b = B.material;
+  } else {
+    // The liner's true surface velocity omega x r at the contact point.
+    k.rb = c.point;
+    vb = w_mill.cross(c.point);
+    wb = w_mill;
+    k.m_eff = A.mass;
+    k.r_eff = A.radius;
+    k.i_eff = A.rolling_inertia;
+    mat_b = m.parts[-1 - c.b].material;
+  }
+  k.v_rel = va - vb;
+  k.vn = k.v_rel.dot(k.n);
+  k.vt = k.v_rel - k.vn * k.n;
+  k.w_rel = s.w[c.a] - wb;
+  k.w_b = wb;
+  k.wall = c.b < 0;
+
+  // A body pair has one entry at most, under a; distinct contacts take distinct entries.
+  const int e = c.b >= 0 ? take_pair_history(s.history[c.a], c.b) : ws.match[ci];
+  ContactHistory h = e >= 0 ? s.history[c.a][e].h : ContactHistory{};
+  c.f = ContactForces{};
+  m.law->evaluate(m.pair(A.material, mat_b), k, h, c.f);
+  ws.next_entry[ci] = HistoryEntry{c.b, c.normal, h, c.f.e_t, c.f.e_r, false};
+
+  const ContactForces& f = c.f;
+  const Vec3 fn = f.fn * k.n;
+  Workspace::ContactLoad& load = ws.load[ci];
+  load.force = fn + f.ft;
+  load.moment_a = k.ra.cross(fn) + f.ma_t + f.m_roll;
+  // The tangential law dissipates at the full slip velocity, whose spin part is
+  // R x f_t . w; a torque model that puts other moments on the bodies withholds
+  // (or adds) the difference. What heats the bodies is what they actually lose.
+  const double d_torque = (k.ra.cross(f.ft) - f.ma_t).dot(s.w[c.a]) + (-k.rb.cross(f.ft) - f.mb_t).dot(wb);
+  load.heat = f.heat(m.dt) + d_torque;
+  const Vec3 mn_b = -k.rb.cross(fn);
+  load.moment_b = mn_b + f.mb_t - f.m_roll;
+  if (c.b < 0) {
+    sum.mill_moment += load.moment_b;
+    Workspace::PartLoad& part = sum.parts[-1 - c.b];
+    part.force -= load.force;
+    part.moment += load.moment_b;
+  }
+  sum.e_n += f.e_n;
+  sum.e_t += f.e_t;
+  sum.e_r += f.e_r;
+  Workspace::StepBooks& b = sum.books;
+  b.spring_power += f.p_n + f.p_t + f.p_r;
+  b.d_n += f.d_n;
+  b.d_t += f.d_t;
+  b.d_r += f.d_r;
+  b.lost_t += f.lost_t;
+  b.lost_r += f.lost_r;
+  b.d_torque += d_torque;
+}
+
+void add(Workspace::BlockSums& to, const Workspace::BlockSums& x) {
+  to.e_n += x.e_n;
+  to.e_t += x.e_t;
+  to.e_r += x.e_r;
+  to.mill_moment += x.mill_moment;
+  for (std::size_t p = 0; p < to.parts.size(); ++p) {
+    to.parts[p].force += x.parts[p].force;
+    to.parts[p].moment += x.parts[p].moment;
+  }
+  Workspace::StepBooks& b = to.books;
+  b.spring_power += x.books.spring_power;
+  b.d_n += x.books.d_n;
+  b.d_t += x.books.d_t;
+  b.d_r += x.books.d_r;
+  b.lost_t += x.books.lost_t;
+  b.lost_r += x.books.lost_r;
+  b.d_torque += x.books.d_torque;
+}
+
+// Each body's contacts in contact order, a's and b's alike (counting sort).
+void index_contacts_by_body(const MillState& s, Workspace& ws) {
+  const std::size_t n = ws.hot.size();
+  ws.by_body_start.assign(n + 1, 0);
+  for (const Contact& c : s.contacts) {
+    ++ws.by_body_start[c.a + 1];
+    if (c.b >= 0) ++ws.by_body_start[c.b + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) ws.by_body_start[i + 1] += ws.by_body_start[i];
+  ws.by_body.resize(ws.by_body_start[n]);
+  ws.by_body_fill.assign(ws.by_body_start.begin(), ws.by_body_start.end() - 1);
+  for (std::size_t ci = 0; ci < s.contacts.size(); ++ci) {
+    const Contact& c = s.contacts[ci];
+    ws.by_body[ws.by_body_fill[c.a]++] = static_cast<int>(ci);
+    if (c.b >= 0) ws.by_body[ws.by_body_fill[c.b]++] = -1 - static_cast<int>(ci);  // negative: as b
+  }
+}
+
+}  // namespace
 
 void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
-  const std::size_t n = m.bodies.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    ws.f_n[i].setZero();
-    ws.f_t[i].setZero();
-    ws.m_n[i].setZero();
-    ws.m_t[i].setZero();
-    ws.m_r[i].setZero();
-    ws.power[i] = 0;
-    ws.next_history[i].clear();
-  }
-  ws.mill_m_n.setZero();
-  ws.mill_m_t.setZero();
-  ws.mill_m_r.setZero();
-  for (auto& p : ws.parts) p = Workspace::PartLoad{};
-  ws.e_n = ws.e_t = ws.e_r = 0;
-  ws.books = Workspace::StepBooks{};
-  const Vec3 w_mill = Vec3(0, 0, s.mill_omega);
+  const std::size_t n = m.bodies.size(), nc = s.contacts.size();
   match_history(m, s, ws);
+  ws.load.resize(nc);
+  ws.next_entry.resize(nc);
+  const std::size_t blocks = block_count(nc, kContactsPerBlock);
+  Workspace::BlockSums zero;
+  zero.parts.assign(m.parts.size(), Workspace::PartLoad{});
+  ws.block_sums.assign(blocks, zero);
+  for_blocks(nc, kContactsPerBlock, m.threads, [&](std::size_t k, std::size_t c0, std::size_t c1) {
+    for (std::size_t ci = c0; ci < c1; ++ci) evaluate(m, s, ws, ci, ws.block_sums[k]);
+  });
+  Workspace::BlockSums total = zero;
+  for (const auto& b : ws.block_sums) add(total, b);
 
-  for (std::size_t ci = 0; ci < s.contacts.size(); ++ci) {
-    Contact& c = s.contacts[ci];
-    const Workspace::BodyHot& A = ws.hot[c.a];
-    ContactKinematics k;
-    k.n = c.normal;
-    k.delta = c.delta;
-    k.dt = m.dt;
-    k.ra = c.point - s.x[c.a];
-    const Vec3 va = s.v[c.a] + s.w[c.a].cross(k.ra);
-    Vec3 vb, wb;
-    int mat_b;
-    if (c.b >= 0) {
-      const Workspace::BodyHot& B = ws.hot[c.b];
-      k.rb = c.point - s.x[c.b];
-      vb = s.v[c.b] + s.w[c.b].cross(k.rb);
-      wb = s.w[c.b];
-      k.m_eff = A.mass * B.mass / (A.mass + B.mass);
-      k.r_eff = A.radius * B.radius / (A.radius + B.radius);
-      k.i_eff = 1.0 / (1.0 / A.rolling_inertia + 1.0 / B.rolling_inertia);
-      mat_b = B.material;
-    } else {
-      // The liner's true surface velocity omega x r at the contact point.
-      k.rb = c.point;
-      vb = w_mill.cross(c.point);
-      wb = w_mill;
-      k.m_eff = A.mass;
-      k.r_eff = A.radius;
-      k.i_eff = A.rolling_inertia;
-      mat_b = m.parts[-1 - c.b].material;
+  // Each body sums its loads in contact order and keeps its contacts' history
+  // (under a); a spring of its last step that no contact continued lets go of its
+  // energy, heating this body here and its partner after the pass.
+  index_contacts_by_body(s, ws);
+  const std::size_t body_blocks = block_count(n, kBodiesPerBlock);
+  ws.released.assign(body_blocks, {});
+  for_blocks(n, kBodiesPerBlock, m.threads, [&](std::size_t k, std::size_t i0, std::size_t i1) {
+    Workspace::Released& rel = ws.released[k];
+    for (std::size_t i = i0; i < i1; ++i) {
+      Vec3 f = Vec3::Zero(), mo = Vec3::Zero();
+      double heat = 0;
+      std::vector<HistoryEntry>& next = ws.next_history[i];
+      next.clear();
+      for (int j = ws.by_body_start[i]; j < ws.by_body_start[i + 1]; ++j) {
+        const int ref = ws.by_body[j];
+        const Workspace::ContactLoad& l = ws.load[ref >= 0 ? ref : -1 - ref];
+        if (ref >= 0) {
+          f += l.force;
+          mo += l.moment_a;
+          next.push_back(ws.next_entry[ref]);
+        } else {
+          f -= l.force;
+          mo += l.moment_b;
+        }
+        heat += l.heat;
+      }
+      for (const HistoryEntry& e : s.history[i]) {
+        if (e.taken) continue;
+        rel.lost_t += e.e_t;
+        rel.lost_r += e.e_r;
+        const double h = (e.e_t + e.e_r) / m.dt;
+        heat += h;
+        if (e.b >= 0) rel.partner.push_back({e.b, h});
+      }
+      ws.force[i] = f;
+      ws.moment[i] = mo;
+      ws.power[i] = heat;
     }
-    k.v_rel = va - vb;
-    k.vn = k.v_rel.dot(k.n);
-    k.vt = k.v_rel - k.vn * k.n;
-    k.w_rel = s.w[c.a] - wb;
-    k.w_b = wb;
-    k.wall = c.b < 0;
-
-    const int e = c.b >= 0 ? take_pair_history(s.history[c.a], c.b) : ws.match[ci];
-    ContactHistory h = e >= 0 ? s.history[c.a][e].h : ContactHistory{};
-    c.f = ContactForces{};
-    m.law->evaluate(m.pair(A.material, mat_b), k, h, c.f);
-    ws.next_history[c.a].push_back(HistoryEntry{c.b, c.normal, h, c.f.e_t, c.f.e_r, false});
-
-    const ContactForces& f = c.f;
-    const Vec3 fn = f.fn * k.n;
-    ws.f_n[c.a] += fn;
-    ws.f_t[c.a] += f.ft;
-    ws.m_n[c.a] += k.ra.cross(fn);
-    ws.m_t[c.a] += f.ma_t;
-    ws.m_r[c.a] += f.m_roll;
-    // The tangential law dissipates at the full slip velocity, whose spin part is
-    // R x f_t . w; a torque model that puts other moments on the bodies withholds
-    // (or adds) the difference. What heats the bodies is what they actually lose.
-    const double d_torque = (k.ra.cross(f.ft) - f.ma_t).dot(s.w[c.a]) + (-k.rb.cross(f.ft) - f.mb_t).dot(wb);
-    const double heat = f.heat(m.dt) + d_torque;
-    ws.power[c.a] += heat;
-    if (c.b >= 0) {
-      ws.f_n[c.b] -= fn;
-      ws.f_t[c.b] -= f.ft;
-      ws.m_n[c.b] -= k.rb.cross(fn);
-      ws.m_t[c.b] += f.mb_t;
-      ws.m_r[c.b] -= f.m_roll;
-      ws.power[c.b] += heat;
-    } else {
-      const Vec3 mn = -k.rb.cross(fn);
-      ws.mill_m_n += mn;
-      ws.mill_m_t += f.mb_t;
-      ws.mill_m_r -= f.m_roll;
-      Workspace::PartLoad& part = ws.parts[-1 - c.b];
-      part.force -= fn + f.ft;
-      part.moment += mn + f.mb_t - f.m_roll;
-    }
-    ws.e_n += f.e_n;
-    ws.e_t += f.e_t;
-    ws.e_r += f.e_r;
-
-    Workspace::StepBooks& b = ws.books;
-    b.spring_power += f.p_n + f.p_t + f.p_r;
-    b.d_n += f.d_n;
-    b.d_t += f.d_t;
-    b.d_r += f.d_r;
-    b.lost_t += f.lost_t;
-    b.lost_r += f.lost_r;
-    b.d_torque += d_torque;
+  });
+  for (const auto& rel : ws.released) {
+    total.books.lost_t += rel.lost_t;
+    total.books.lost_r += rel.lost_r;
+    for (const auto& [b, h] : rel.partner) ws.power[b] += h;
   }
-  // Springs of last step's contacts that no contact continued let go of their energy.
-  for (std::size_t i = 0; i < n; ++i)
-    for (const HistoryEntry& e : s.history[i]) {
-      if (e.taken) continue;
-      ws.books.lost_t += e.e_t;
-      ws.books.lost_r += e.e_r;
-      const double heat = (e.e_t + e.e_r) / m.dt;
-      ws.power[i] += heat;
-      if (e.b >= 0) ws.power[e.b] += heat;
-    }
   s.history.swap(ws.next_history);
+
+  ws.e_n = total.e_n;
+  ws.e_t = total.e_t;
+  ws.e_r = total.e_r;
+  ws.books = total.books;
+  ws.parts = total.parts;
   // The motor holds the speed law against the charge: its torque cancels the contact moments.
-  s.mill_torque = -(ws.mill_m_n + ws.mill_m_t + ws.mill_m_r).z();
+  s.mill_torque = -total.mill_moment.z();
 }
 
 }  // namespace millsim

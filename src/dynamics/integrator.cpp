@@ -13,6 +13,7 @@
 // Planar mode keeps the in-plane force and the z moment only (the constraint's reaction
 // takes the rest): w_z <- w_z + dt M_z / I_zz, kick dt^2/2 M_z^2 / I_zz,
 // I_zz = e_z . I_w e_z, which a turn about z leaves unchanged.
+#include "core/parallel.hpp"
 #include "dynamics/bullet_world.hpp"
 #include "dynamics/stages.hpp"
 
@@ -29,41 +30,45 @@ double spin_energy(const BodyModel& b, const Quat& q, const Vec3& w) {
 void hand_forces_to_bullet(const MillModel& m, const MillState& s, Workspace& ws) {
   const double dt = m.dt;
   const double g2 = m.gravity.squaredNorm();
+  // Partial kick sums per fixed block of bodies, added in block order (core/parallel.hpp).
+  constexpr std::size_t kBodiesPerBlock = 256;
+  ws.kick_sums.assign(block_count(m.bodies.size(), kBodiesPerBlock), 0.0);
+  for_blocks(m.bodies.size(), kBodiesPerBlock, m.threads, [&](std::size_t blk, std::size_t i0, std::size_t i1) {
+    double kick = 0;
+    for (std::size_t i = i0; i < i1; ++i) {
+      const BodyModel& b = m.bodies[i];
+      Vec3 f = ws.force[i];
+      const Vec3& torque = ws.moment[i];
+      ws.world->force[i] = f;
+      ws.world->moment[i] = torque;
+      if (m.planar) f.z() = 0;
+      kick += 0.5 * dt * dt * (f.squaredNorm() / b.mass - b.mass * g2);
+      if (m.planar) {
+        const Vec3 ez_p = s.q[i].conjugate() * Vec3::UnitZ();
+        const double izz = ez_p.dot(b.principal.cwiseProduct(ez_p));
+        kick += 0.5 * dt * dt * torque.z() * torque.z() / izz;
+        continue;
+      }
+      if (ws.isotropic[i]) {
+        kick += 0.5 * dt * dt * torque.squaredNorm() / b.principal.x();
+        continue;
+      }
+      const Vec3 mb = s.q[i].conjugate() * torque;  // principal frame
+      kick += 0.5 * dt * dt * mb.dot(mb.cwiseQuotient(b.principal));
+      // The spin energy right after the torque's kick, against which book_free_rotation()
+      // measures what the free rotation itself changed.
+      const Vec3 wp = s.q[i].conjugate() * s.w[i] + dt * mb.cwiseQuotient(b.principal);
+      ws.spin_after_kick[i] = 0.5 * wp.dot(b.principal.cwiseProduct(wp));
+    }
+    ws.kick_sums[blk] = kick;
+  });
   double kick = 0;
-  std::size_t k = 0;  // into ws.asymmetric, which lists the bodies of the last branch in order
-  for (int i = 0; i < m.body_count(); ++i) {
-    const BodyModel& b = m.bodies[i];
-    Vec3 f = ws.f_n[i] + ws.f_t[i];
-    const Vec3 torque = ws.m_n[i] + ws.m_t[i] + ws.m_r[i];
-    ws.world->force[i] = f;
-    ws.world->moment[i] = torque;
-    if (m.planar) f.z() = 0;
-    kick += 0.5 * dt * dt * (f.squaredNorm() / b.mass - b.mass * g2);
-    if (m.planar) {
-      const Vec3 ez_p = s.q[i].conjugate() * Vec3::UnitZ();
-      const double izz = ez_p.dot(b.principal.cwiseProduct(ez_p));
-      kick += 0.5 * dt * dt * torque.z() * torque.z() / izz;
-      continue;
-    }
-    if (ws.isotropic[i]) {
-      kick += 0.5 * dt * dt * torque.squaredNorm() / b.principal.x();
-      continue;
-    }
-    const Vec3 mb = s.q[i].conjugate() * torque;  // principal frame
-    kick += 0.5 * dt * dt * mb.dot(mb.cwiseQuotient(b.principal));
-    // The spin energy right after the torque's kick, against which book_free_rotation()
-    // measures what the free rotation itself changed.
-    const Vec3 wp = s.q[i].conjugate() * s.w[i] + dt * mb.cwiseQuotient(b.principal);
-    ws.spin_after_kick[k++] = 0.5 * wp.dot(b.principal.cwiseProduct(wp));
-  }
+  for (double k : ws.kick_sums) kick += k;
   ws.books.kick = kick;
 }
 
 void book_free_rotation(const MillModel& m, const MillState& s, Workspace& ws) {
-  for (std::size_t k = 0; k < ws.asymmetric.size(); ++k) {
-    const int i = ws.asymmetric[k];
-    ws.books.kick += spin_energy(m.bodies[i], s.q[i], s.w[i]) - ws.spin_after_kick[k];
-  }
+  for (const int i : ws.asymmetric) ws.books.kick += spin_energy(m.bodies[i], s.q[i], s.w[i]) - ws.spin_after_kick[i];
 }
 
 }  // namespace millsim

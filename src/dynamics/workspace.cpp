@@ -6,8 +6,8 @@ Workspace::Workspace(const MillModel& m)
     : world(std::make_unique<BulletWorld>(m)), detector(make_detector(m)) {
   const std::size_t n = m.bodies.size();
   next_history.resize(n);
-  f_n.assign(n, Vec3::Zero());
-  f_t = m_n = m_t = m_r = f_n;
+  force.assign(n, Vec3::Zero());
+  moment = force;
   parts.resize(m.parts.size());
   power.assign(n, 0.0);
   for (const auto& b : m.bodies) hot.push_back(BodyHot{b.mass, b.radius, b.rolling_inertia, b.material});
@@ -15,7 +15,7 @@ Workspace::Workspace(const MillModel& m)
     isotropic.push_back(m.bodies[i].isotropic());
     if (!isotropic.back() && !m.planar) asymmetric.push_back(i);
   }
-  spin_after_kick.assign(asymmetric.size(), 0.0);
+  spin_after_kick.assign(n, 0.0);
 }
 
 }  // namespace millsim

@@ -5,6 +5,7 @@
 // accumulators split by sub-model (the energy books need each part's work),
 // and stage timings for the benchmark.
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "collision/detector.hpp"
@@ -31,10 +32,10 @@ struct Workspace {
   std::vector<RawContact> raw;
   std::vector<std::vector<HistoryEntry>> next_history;
 
-  // On each body, from this step's contacts (N, N m): normal, tangential, rolling parts.
-  std::vector<Vec3> f_n, f_t, m_n, m_t, m_r;
-  std::vector<double> power;  // W dissipated at each body's contacts, every book (heats it: instruments)
-  Vec3 mill_m_n = Vec3::Zero(), mill_m_t = Vec3::Zero(), mill_m_r = Vec3::Zero();  // on the mill, about the origin
+  // On each body, from this step's contacts (N, N m about its centre), and the W
+  // dissipated at its contacts, every book (heats it: instruments).
+  std::vector<Vec3> force, moment;
+  std::vector<double> power;
   double e_n = 0, e_t = 0, e_r = 0;  // J, stored in the springs after this step's forces
 
   // History matching scratch (history_match.cpp): per contact, the entry of
@@ -61,11 +62,37 @@ struct Workspace {
     double kick = 0;                    // J, the integrator's own second-order kinetic term
   };
   StepBooks books;
+
+  // The force stage's scratch (contact_forces.cpp): per contact, what it puts on
+  // a (force, moment about a's centre), on b (moment about b's centre, or about the
+  // origin for a mill part; b takes -force) and the heat; its next history entry;
+  // each body's contacts (index, or -1 - index where it is b); per block of
+  // contacts, the partial sums; per block of bodies, the springs let go.
+  struct ContactLoad {
+    Vec3 force, moment_a, moment_b;
+    double heat;
+  };
+  std::vector<ContactLoad> load;
+  std::vector<HistoryEntry> next_entry;
+  std::vector<int> by_body_start, by_body_fill, by_body;
+  struct BlockSums {
+    double e_n = 0, e_t = 0, e_r = 0;
+    Vec3 mill_moment = Vec3::Zero();
+    std::vector<PartLoad> parts;
+    StepBooks books;
+  };
+  std::vector<BlockSums> block_sums;
+  struct Released {
+    double lost_t = 0, lost_r = 0;
+    std::vector<std::pair<int, double>> partner;  // (body, W) of the other body of a pair
+  };
+  std::vector<Released> released;
   // Bodies with a gyroscopic term (unequal principal moments, not planar), and each
-  // one's spin energy after this step's torque kick (integrator.cpp).
+  // one's spin energy after this step's torque kick, by body (integrator.cpp), and the
+  // kick's partial sums per block of bodies.
   std::vector<int> asymmetric;
   std::vector<char> isotropic;  // per body: equal principal moments (a sphere)
-  std::vector<double> spin_after_kick;
+  std::vector<double> spin_after_kick, kick_sums;
   StageTimes times;
 };
 

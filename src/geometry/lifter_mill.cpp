@@ -78,7 +78,27 @@ int plate_cells(double radius) {
   return cells < 256 ? std::max(2, static_cast<int>(cells)) : 256;
 }
 
-TriangleMesh make_disk(double radius, double z, int /*segments*/, bool normal_plus_z) {
+// The end wall as CAD tools export it: a fan of slivers from the axis to a rim a
+// little outside the shell (the benchmark's user-style mesh: docs/performance.md).
+TriangleMesh make_fan_disk(double radius, double z, int segments, bool normal_plus_z) {
+  TriangleMesh m;
+  m.vertices.push_back({0, 0, z});
+  for (int i = 0; i < segments; ++i) {
+    const double theta = 2 * kPi * i / segments;
+    m.vertices.push_back({1.02 * radius * std::cos(theta), 1.02 * radius * std::sin(theta), z});
+  }
+  for (int i = 0; i < segments; ++i) {
+    const int a = 1 + i, b = 1 + (i + 1) % segments;
+    if (normal_plus_z)
+      m.triangles.push_back({0, a, b});
+    else
+      m.triangles.push_back({0, b, a});
+  }
+  return m;
+}
+
+TriangleMesh make_disk(double radius, double z, int segments, bool normal_plus_z, bool fan) {
+  if (fan) return make_fan_disk(radius, z, segments, normal_plus_z);
   TriangleMesh m;
   const int n = plate_cells(radius);
   const double half = 1.02 * radius, h = 2 * half / n;
@@ -174,8 +194,8 @@ MillParts make_lifter_mill(const LifterMillParams& p) {
     // cylinder a simple, uniform band.
     extrude_path(parts.shell, {s.lead_foot, s.apex, s.trail_foot}, p.length);
   }
-  parts.back = make_disk(p.inner_radius, 0, p.segments, true);
-  parts.front = make_disk(p.inner_radius, p.length, p.segments, false);
+  parts.back = make_disk(p.inner_radius, 0, p.segments, true, p.fan_walls);
+  parts.front = make_disk(p.inner_radius, p.length, p.segments, false, p.fan_walls);
   return parts;
 }
 

@@ -20,6 +20,7 @@ struct LifterMillParams {
                                  // (0 = radial face, 75 = a 15 deg ramp)
   int segments = 360;            // facets around the shell and the end walls
   double first_lifter_deg = 0;   // polar angle of lifter 0's leading foot
+  bool fan_walls = false;        // end walls as fans of `segments` slivers from the axis (CAD style), not a grid
 };
 
 struct MillParts {
@@ -27,7 +28,7 @@ struct MillParts {
   // 2*segments cylinder triangles (facet i spans polar angles i..i+1 steps),
   // then per lifter k: 2 leading-face triangles, 2 trailing-face triangles.
   TriangleMesh shell;
-  TriangleMesh back;   // disk at z = 0, normal +z, fan of `segments` triangles
+  TriangleMesh back;   // disk at z = 0, normal +z: a grid of ~0.1 m cells, or a fan of `segments` slivers
   TriangleMesh front;  // disk at z = length, normal -z
 };
 

@@ -57,10 +57,10 @@ void InstrumentBank::step(const MillModel& m, const MillState& s, const Workspac
       const AccelSpec& a = *spec.accel;
       // Specific force (what an accelerometer reads: gravity included, as its absence):
       // f = F_contact/m + alpha x r + w x (w x r), alpha from Euler's equations this step.
-      const Vec3 f_cm = (ws.f_n[i] + ws.f_t[i]) / b.mass;
+      const Vec3 f_cm = (ws.force[i]) / b.mass;
       const Mat3 Iw = Rp * b.principal.asDiagonal() * Rp.transpose();
       const Vec3& w = s.w[i];
-      const Vec3 moment = ws.m_n[i] + ws.m_t[i] + ws.m_r[i];
+      const Vec3 moment = ws.moment[i];
       const Vec3 alpha = Iw.ldlt().solve(moment - w.cross(Iw * w));
       Vec3 clean[2], meas[2];
       for (int j = 0; j < 2; ++j) {

@@ -67,7 +67,8 @@ struct MillModel {
   double measure_from = 0;         // s, start of the measurement window (spin-up left out)
   OutputModel output;
   std::uint64_t seed = 1;
-  int threads = 1;
+  int threads = 1;                 // OpenMP threads of the step; results do not depend on it
+  double neighbour_skin = -1;      // m, the Verlet list's skin; < 0: a tenth of the typical body diameter
   // Planar (2D) mode: bodies stay in their x-y plane (z fixed) and turn about z only,
   // the constraint a 2D DEM such as CORSim imposes (docs/equations.md, Planar mode).
   bool planar = false;

@@ -169,7 +169,11 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   if (seed < 0) sim.fail("seed", "must be >= 0");
   m.seed = static_cast<std::uint64_t>(seed);
   m.threads = sim.int32("threads", 1);
-  if (m.threads != 1) sim.fail("threads", "only 1 is supported in this version");
+  if (m.threads < 1 || m.threads > 1024) sim.fail("threads", "must be between 1 and 1024");
+  if (sim.has("neighbour_skin")) {
+    m.neighbour_skin = sim.number("neighbour_skin", 0.0);
+    if (!(m.neighbour_skin >= 0)) sim.fail("neighbour_skin", "must be >= 0 (0 rebuilds the neighbour list every step)");
+  }
   m.gravity = sim.vec3("gravity", Vec3(0, -9.81, 0));
   m.planar = sim.boolean("planar", false);
   const std::string gyro = sim.string("gyroscopic", "splitting");

@@ -12,7 +12,8 @@
 # the same deterministic settling in both. LIGGGHTS's is its "Loop time" (the run command:
 # the driven phase only; the mesh import is before it). Rates are bodies x driven steps / s.
 # Same physics settings as run_compare.sh (solid inertia, ramp 0, plain dashpots).
-# MILLSIM = the millsim binary (default build/millsim).
+# MILLSIM = the millsim binary (default build/millsim); THREADS = millsim's simulation.threads (default 1).
+# A case name ending in "fan" (lab3dfan, n5000fan) uses end walls made as fans from the axis.
 set -euo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
 ROOT="$(cd "$HERE/../../.." && pwd)"
@@ -33,13 +34,23 @@ RES="$WORK/speed.csv"
 T() { local out="$1"; shift; /usr/bin/time -f "%e %U %S" -o "$out" "$@"; }
 
 for CASE in "${CASES[@]}"; do
-    case "$CASE" in
-        lab3d) SCENE="$ROOT/scenes/lab-3d.toml"; SETTLE=1.0; DRIVEN=2.0 ;;
-        n*)    N="${CASE#n}"
+    # a case ending in "fan" has CAD-style end walls: fans of slivers from the axis (mill-mesh --fan-walls)
+    FAN=""; BASE="$CASE"
+    if [[ "$CASE" == *fan ]]; then FAN="--fan-walls"; BASE="${CASE%fan}"; fi
+    case "$BASE" in
+        lab3d) if [ -z "$FAN" ]; then SCENE="$ROOT/scenes/lab-3d.toml"
+               else
+                   "$MILLSIM" mill-mesh --length 0.3048 --fan-walls --out "$WORK/mesh_$CASE" > /dev/null
+                   SCENE="$WORK/$CASE.toml"
+                   "$PY" "$HERE/variant_scene.py" "$ROOT/scenes/lab-3d.toml" "$SCENE" --length 0.3048 \
+                       --mesh-dir "$WORK/mesh_$CASE" > /dev/null
+               fi
+               SETTLE=1.0; DRIVEN=2.0 ;;
+        n*)    N="${BASE#n}"
                # short mills lose more room at the end walls: below 1000 balls the mill is made
                # 15 % longer and holds exactly N (charge.count), above it the 30 % fill gives ~N
                L=$("$PY" -c "print('%.6f' % (0.3048 * $N / 1475.0 * (1.15 if $N < 1000 else 1.0)))")
-               "$MILLSIM" mill-mesh --length "$L" --out "$WORK/mesh_$CASE" > /dev/null
+               "$MILLSIM" mill-mesh --length "$L" $FAN --out "$WORK/mesh_$CASE" > /dev/null
                SCENE="$WORK/$CASE.toml"
                "$PY" "$HERE/variant_scene.py" "$ROOT/scenes/lab-3d.toml" "$SCENE" --length "$L" \
                    --mesh-dir "$WORK/mesh_$CASE" $( [ "$N" -lt 1000 ] && echo --no-instrumented --balls "$N" ) > /dev/null
@@ -54,7 +65,7 @@ print("%.17g %.17g" % (0.4 * c["mass"] * (c["diameter"] / 2) ** 2,
                        0.4 * a[0]["mass"] * (a[0]["diameter"] / 2) ** 2 if a else 0.0))
 EOF
 )
-    SETS=(--set drive.ramp_time=0 --set contact.exact_damping=0
+    SETS=(--set drive.ramp_time=0 --set contact.exact_damping=0 --set simulation.threads="${THREADS:-1}"
           --set "charge.inertia=[[$IC,0.0,0.0],[0.0,$IC,0.0],[0.0,0.0,$IC]]")
     [ "$IA" != "0" ] && SETS+=(--set "instrumented.0.inertia=[[$IA,0.0,0.0],[0.0,$IA,0.0],[0.0,0.0,$IA]]")
     START="$WORK/${CASE}_start.h5"
