@@ -66,7 +66,7 @@ class AnalyticDetector final : public CollisionDetector {
     int part, tri;
   };
   // Items per block of the threaded loops (core/parallel.hpp); any value gives the same output.
-  static constexpr std::size_t kBodiesPerBlock = 256;
+  static constexpr std::size_t kBodiesPerBlock = 64;
 
  public:
   explicit AnalyticDetector(const MillModel& m) : threads_(m.threads) {
@@ -107,9 +107,35 @@ class AnalyticDetector final : public CollisionDetector {
   static constexpr double kDefaultSkin = 0.1;
 
   void detect(const MillModel& m, const MillState& s, std::vector<RawContact>& out) override {
+    prepare(s);
+    if (threads_ <= 1) {
+      pairs(0, order_.size(), out);
+      large_pairs(out);
+      mesh_pairs(0, prim_.size(), out);
+      return;
+    }
+    emit_blocks(blocks_);
+    std::size_t total = out.size();
+    for (const auto& b : blocks_) total += b.size();
+    out.reserve(total);
+    for (const auto& b : blocks_) out.insert(out.end(), b.begin(), b.end());
+    (void)m;
+  }
+
+  void detect_blocks(const MillModel& m, const MillState& s, std::vector<std::vector<RawContact>>& blocks) override {
+    if (threads_ <= 1) return CollisionDetector::detect_blocks(m, s, blocks);
+    prepare(s);
+    emit_blocks(blocks);
+  }
+
+  std::uint64_t list_builds() const override { return builds_; }
+
+ private:
+  // This step's positions (world and mill frame), the list rebuilt if it went stale,
+  // and the packed copy the pair loops read.
+  void prepare(const MillState& s) {
     rot_ = Rot{std::cos(s.mill_angle), std::sin(s.mill_angle)};
-    const std::size_t n = prim_.size();
-    for_blocks(n, kBodiesPerBlock, threads_, [&](std::size_t, std::size_t i0, std::size_t i1) {
+    for_blocks(prim_.size(), kBodiesPerBlock, threads_, [&](std::size_t, std::size_t i0, std::size_t i1) {
       for (std::size_t i = i0; i < i1; ++i) {
         Primitive& p = prim_[i];
         p.c = s.x[i];
@@ -117,37 +143,27 @@ class AnalyticDetector final : public CollisionDetector {
         xm_[i] = rot_.to_mill(p.c);
       }
     });
-    (void)m;
     if (stale()) rebuild();
     for_blocks(order_.size(), kBodiesPerBlock, threads_, [&](std::size_t, std::size_t k0, std::size_t k1) {
       for (std::size_t k = k0; k < k1; ++k) packed_[k].x = prim_[order_[k]].c;
     });
-    // Pairs of the charge, then the large bodies' pairs, then every body against the mesh:
-    // each block writes its own list and the lists join in block order.
-    const std::size_t pair_blocks = block_count(order_.size(), kBodiesPerBlock);
-    const std::size_t mesh_blocks = block_count(n, kBodiesPerBlock);
-    if (threads_ <= 1) {
-      pairs(0, order_.size(), out);
-      large_pairs(out);
-      mesh_pairs(0, n, out);
-      return;
-    }
-    blocks_.resize(pair_blocks + mesh_blocks + 1);
-    for (auto& b : blocks_) b.clear();
-    for_blocks(order_.size(), kBodiesPerBlock, threads_,
-               [&](std::size_t k, std::size_t p0, std::size_t p1) { pairs(p0, p1, blocks_[k]); });
-    large_pairs(blocks_[pair_blocks]);
-    for_blocks(n, kBodiesPerBlock, threads_,
-               [&](std::size_t k, std::size_t i0, std::size_t i1) { mesh_pairs(i0, i1, blocks_[pair_blocks + 1 + k]); });
-    std::size_t total = out.size();
-    for (const auto& b : blocks_) total += b.size();
-    out.reserve(total);
-    for (const auto& b : blocks_) out.insert(out.end(), b.begin(), b.end());
   }
 
-  std::uint64_t list_builds() const override { return builds_; }
+  // Pairs of the charge, then the large bodies' pairs, then every body against the mesh:
+  // each block writes its own list, in an order fixed by the list alone.
+  void emit_blocks(std::vector<std::vector<RawContact>>& blocks) const {
+    const std::size_t pair_blocks = block_count(order_.size(), kBodiesPerBlock);
+    const std::size_t mesh_blocks = block_count(prim_.size(), kBodiesPerBlock);
+    blocks.resize(pair_blocks + mesh_blocks + 1);
+    for (auto& b : blocks) b.clear();
+    for_blocks(order_.size(), kBodiesPerBlock, threads_,
+               [&](std::size_t k, std::size_t p0, std::size_t p1) { pairs(p0, p1, blocks[k]); });
+    large_pairs(blocks[pair_blocks]);
+    for_blocks(prim_.size(), kBodiesPerBlock, threads_, [&](std::size_t k, std::size_t i0, std::size_t i1) {
+      mesh_pairs(i0, i1, blocks[pair_blocks + 1 + k]);
+    });
+  }
 
- private:
   // The list holds every contact of this step while no body has moved more than half
   // the skin since it was built: two bodies then closed in by less than the skin. A
   // position gone non-finite always rebuilds (and finds no pairs; the health watch reports it).
@@ -270,28 +286,43 @@ class AnalyticDetector final : public CollisionDetector {
     }
     // Half-shell stencil: each neighbouring cell pair is visited once, and every
     // neighbour cell comes later in cell order, so each pair sits under its first body.
+    // Listed block by block of bodies in cell order, joined in block order.
     static const int stencil[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1},
                                        {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},
                                        {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
-    auto near = [&](std::size_t p, std::size_t q) {
-      const double reach = packed_[p].r + packed_[q].r + skin_;
-      if ((packed_[p].x - packed_[q].x).squaredNorm() < reach * reach) pair_q_.push_back(static_cast<std::uint32_t>(q));
-    };
-    for (int iz = 0; iz < nz; ++iz)
-      for (int iy = 0; iy < ny; ++iy)
-        for (int ix = 0; ix < nx; ++ix) {
-          const std::size_t c = (static_cast<std::size_t>(iz) * ny + iy) * nx + ix;
-          for (std::size_t p = start_[c]; p < start_[c + 1]; ++p) {
-            for (std::size_t q = p + 1; q < start_[c + 1]; ++q) near(p, q);
-            for (const auto& o : stencil) {
-              const int jx = ix + o[0], jy = iy + o[1], jz = iz + o[2];
-              if (jx < 0 || jy < 0 || jz < 0 || jx >= nx || jy >= ny || jz >= nz) continue;
-              const std::size_t cn = (static_cast<std::size_t>(jz) * ny + jy) * nx + jx;
-              for (std::size_t q = start_[cn]; q < start_[cn + 1]; ++q) near(p, q);
-            }
-            pair_start_.push_back(static_cast<std::uint32_t>(pair_q_.size()));
-          }
+    const std::size_t ns = small_.size();
+    slot_cell_.resize(ns);
+    for (std::size_t c = 0; c < ncell; ++c)
+      for (std::size_t p = start_[c]; p < start_[c + 1]; ++p) slot_cell_[p] = c;
+    const std::size_t nb = block_count(ns, kBodiesPerBlock);
+    pair_blocks_.resize(nb);
+    pair_count_.assign(ns, 0);
+    for_blocks(ns, kBodiesPerBlock, threads_, [&](std::size_t k, std::size_t p0, std::size_t p1) {
+      std::vector<std::uint32_t>& list = pair_blocks_[k];
+      list.clear();
+      for (std::size_t p = p0; p < p1; ++p) {
+        const std::size_t before = list.size();
+        auto near = [&](std::size_t q) {
+          const double reach = packed_[p].r + packed_[q].r + skin_;
+          if ((packed_[p].x - packed_[q].x).squaredNorm() < reach * reach) list.push_back(static_cast<std::uint32_t>(q));
+        };
+        const std::size_t c = slot_cell_[p];
+        const int ix = static_cast<int>(c % nx), iy = static_cast<int>((c / nx) % ny), iz = static_cast<int>(c / (static_cast<std::size_t>(nx) * ny));
+        for (std::size_t q = p + 1; q < start_[c + 1]; ++q) near(q);
+        for (const auto& o : stencil) {
+          const int jx = ix + o[0], jy = iy + o[1], jz = iz + o[2];
+          if (jx < 0 || jy < 0 || jz < 0 || jx >= nx || jy >= ny || jz >= nz) continue;
+          const std::size_t cn = (static_cast<std::size_t>(jz) * ny + jy) * nx + jx;
+          for (std::size_t q = start_[cn]; q < start_[cn + 1]; ++q) near(q);
         }
+        pair_count_[p] = static_cast<std::uint32_t>(list.size() - before);
+      }
+    });
+    pair_start_.resize(ns + 1);
+    for (std::size_t p = 0; p < ns; ++p) pair_start_[p + 1] = pair_start_[p] + pair_count_[p];
+    pair_q_.clear();
+    pair_q_.reserve(pair_start_[ns]);
+    for (const auto& list : pair_blocks_) pair_q_.insert(pair_q_.end(), list.begin(), list.end());
     return true;
   }
 
@@ -407,6 +438,9 @@ class AnalyticDetector final : public CollisionDetector {
   std::vector<Candidate> cand_;
   std::vector<std::vector<RawContact>> blocks_;
   std::vector<char> moved_;
+  std::vector<std::size_t> slot_cell_;             // list build scratch: each packed body's cell,
+  std::vector<std::uint32_t> pair_count_;          // its pair count, each block's pairs
+  std::vector<std::vector<std::uint32_t>> pair_blocks_;
 };
 
 }  // namespace

@@ -20,6 +20,14 @@ class CollisionDetector {
   // order that depends only on the state (determinism), the points of one pair
   // next to each other.
   virtual void detect(const MillModel& m, const MillState& s, std::vector<RawContact>& out) = 0;
+  // The same points cut into blocks, in order (joined, they are detect()'s list), a
+  // pair's points never split between two blocks: each block merges on its own, on
+  // its own thread. One block unless the backend runs threads.
+  virtual void detect_blocks(const MillModel& m, const MillState& s, std::vector<std::vector<RawContact>>& blocks) {
+    blocks.resize(1);
+    blocks[0].clear();
+    detect(m, s, blocks[0]);
+  }
   // How many times the backend rebuilt its neighbour list (0: it keeps none).
   virtual std::uint64_t list_builds() const { return 0; }
 };

@@ -14,7 +14,7 @@
 namespace millsim {
 namespace {
 
-constexpr std::size_t kBodiesPerBlock = 256;
+constexpr std::size_t kBodiesPerBlock = 64;
 
 // What the contact layer hands the bodies for one tick, and where the tick's
 // result goes: read and written inside Bullet's own passes over the bodies, so

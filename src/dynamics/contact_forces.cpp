@@ -7,6 +7,9 @@
 // body gathers its contacts' loads in contact order. Every sum is therefore
 // taken in an order fixed by the state alone: the same bytes for any thread count
 // (docs/numerics.md, Threads).
+#include <algorithm>
+#include <utility>
+
 #include "core/parallel.hpp"
 #include "dynamics/stages.hpp"
 
@@ -14,44 +17,44 @@ namespace millsim {
 namespace {
 
 // Contacts per block of the evaluation pass: fixes the order of the books' partial sums.
-constexpr std::size_t kContactsPerBlock = 512;
-constexpr std::size_t kBodiesPerBlock = 256;
+constexpr std::size_t kContactsPerBlock = 256;
+constexpr std::size_t kBodiesPerBlock = 64;
 
 void evaluate(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, Workspace::BlockSums& sum) {
   Contact& c = s.contacts[ci];
-  const Workspace::BodyHot& A = ws.hot[c.a];
+  const Workspace::BodyKin& A = ws.kin[c.a];
   const Vec3 w_mill = Vec3(0, 0, s.mill_omega);
   ContactKinematics k;
   k.n = c.normal;
   k.delta = c.delta;
   k.dt = m.dt;
-  k.ra = c.point - s.x[c.a];
-  const Vec3 va = s.v[c.a] + s.w[c.a].cross(k.ra);
+  k.ra = c.point - A.x;
+  const Vec3 va = A.v + A.w.cross(k.ra);
   Vec3 vb, wb;
   int mat_b;
   if (c.b >= 0) {
-    const Workspace::BodyHot& B = ws.hot[c.b];
-    k.rb = c.point - s.x[c.b];
-    vb = s.v[c.b] + s.w[c.b].cross(k.rb);
-    wb = s.w[c.b];
-    k.m_eff = A.mass * B.mass / (A.mass + B.mass);
-    k.r_eff = A.radius * B.radius / (A.radius + B.radius);
-    k.i_eff = 1.0 / (1.0 / A.rolling_inertia + 1.0 / B.rolling_inertia);
-    mat_b = B.material;
+    const Workspace::BodyKin& B = ws.kin[c.b];
+    k.rb = c.point - B.x;
+    vb = B.v + B.w.cross(k.rb);
+    wb = B.w;
+    k.m_eff = A.hot.mass * B.hot.mass / (A.hot.mass + B.hot.mass);
+    k.r_eff = A.hot.radius * B.hot.radius / (A.hot.radius + B.hot.radius);
+    k.i_eff = 1.0 / (1.0 / A.hot.rolling_inertia + 1.0 / B.hot.rolling_inertia);
+    mat_b = B.hot.material;
   } else {
     // The liner's true surface velocity omega x r at the contact point.
     k.rb = c.point;
     vb = w_mill.cross(c.point);
     wb = w_mill;
-    k.m_eff = A.mass;
-    k.r_eff = A.radius;
-    k.i_eff = A.rolling_inertia;
+    k.m_eff = A.hot.mass;
+    k.r_eff = A.hot.radius;
+    k.i_eff = A.hot.rolling_inertia;
     mat_b = m.parts[-1 - c.b].material;
   }
   k.v_rel = va - vb;
   k.vn = k.v_rel.dot(k.n);
   k.vt = k.v_rel - k.vn * k.n;
-  k.w_rel = s.w[c.a] - wb;
+  k.w_rel = A.w - wb;
   k.w_b = wb;
   k.wall = c.b < 0;
 
@@ -59,8 +62,8 @@ void evaluate(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, W
   const int e = c.b >= 0 ? take_pair_history(s.history[c.a], c.b) : ws.match[ci];
   ContactHistory h = e >= 0 ? s.history[c.a][e].h : ContactHistory{};
   c.f = ContactForces{};
-  m.law->evaluate(m.pair(A.material, mat_b), k, h, c.f);
-  ws.next_entry[ci] = HistoryEntry{c.b, c.normal, h, c.f.e_t, c.f.e_r, false};
+  m.law->evaluate(m.pair(A.hot.material, mat_b), k, h, c.f);
+  ws.next_history.entries[ws.slot[ci]] = HistoryEntry{c.b, c.normal, h, c.f.e_t, c.f.e_r, false};
 
   const ContactForces& f = c.f;
   const Vec3 fn = f.fn * k.n;
@@ -70,7 +73,7 @@ void evaluate(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, W
   // The tangential law dissipates at the full slip velocity, whose spin part is
   // R x f_t . w; a torque model that puts other moments on the bodies withholds
   // (or adds) the difference. What heats the bodies is what they actually lose.
-  const double d_torque = (k.ra.cross(f.ft) - f.ma_t).dot(s.w[c.a]) + (-k.rb.cross(f.ft) - f.mb_t).dot(wb);
+  const double d_torque = (k.ra.cross(f.ft) - f.ma_t).dot(A.w) + (-k.rb.cross(f.ft) - f.mb_t).dot(wb);
   load.heat = f.heat(m.dt) + d_torque;
   const Vec3 mn_b = -k.rb.cross(fn);
   load.moment_b = mn_b + f.mb_t - f.m_roll;
@@ -112,20 +115,31 @@ void add(Workspace::BlockSums& to, const Workspace::BlockSums& x) {
   b.d_torque += x.books.d_torque;
 }
 
-// Each body's contacts in contact order, a's and b's alike (counting sort).
+// Each body's contacts in contact order, a's and b's alike (counting sort), and
+// each contact's slot in the next history table, grouped by a in contact order.
 void index_contacts_by_body(const MillState& s, Workspace& ws) {
   const std::size_t n = ws.hot.size();
   ws.by_body_start.assign(n + 1, 0);
+  HistoryTable& next = ws.next_history;
+  next.start.assign(n + 1, 0);
   for (const Contact& c : s.contacts) {
     ++ws.by_body_start[c.a + 1];
+    ++next.start[c.a + 1];
     if (c.b >= 0) ++ws.by_body_start[c.b + 1];
   }
-  for (std::size_t i = 0; i < n; ++i) ws.by_body_start[i + 1] += ws.by_body_start[i];
+  for (std::size_t i = 0; i < n; ++i) {
+    ws.by_body_start[i + 1] += ws.by_body_start[i];
+    next.start[i + 1] += next.start[i];
+  }
   ws.by_body.resize(ws.by_body_start[n]);
+  next.entries.resize(s.contacts.size());
+  ws.slot.resize(s.contacts.size());
   ws.by_body_fill.assign(ws.by_body_start.begin(), ws.by_body_start.end() - 1);
+  ws.slot_fill.assign(next.start.begin(), next.start.end() - 1);
   for (std::size_t ci = 0; ci < s.contacts.size(); ++ci) {
     const Contact& c = s.contacts[ci];
     ws.by_body[ws.by_body_fill[c.a]++] = static_cast<int>(ci);
+    ws.slot[ci] = ws.slot_fill[c.a]++;
     if (c.b >= 0) ws.by_body[ws.by_body_fill[c.b]++] = -1 - static_cast<int>(ci);  // negative: as b
   }
 }
@@ -134,39 +148,48 @@ void index_contacts_by_body(const MillState& s, Workspace& ws) {
 
 void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
   const std::size_t n = m.bodies.size(), nc = s.contacts.size();
+  for_blocks(n, kBodiesPerBlock, m.threads, [&](std::size_t, std::size_t i0, std::size_t i1) {
+    for (std::size_t i = i0; i < i1; ++i) ws.kin[i] = Workspace::BodyKin{s.x[i], s.v[i], s.w[i], ws.hot[i]};
+  });
   match_history(m, s, ws);
+  index_contacts_by_body(s, ws);
   ws.load.resize(nc);
-  ws.next_entry.resize(nc);
   const std::size_t blocks = block_count(nc, kContactsPerBlock);
   Workspace::BlockSums zero;
   zero.parts.assign(m.parts.size(), Workspace::PartLoad{});
-  ws.block_sums.assign(blocks, zero);
+  ws.block_sums.resize(blocks, zero);
+  for (auto& b : ws.block_sums) {
+    b.e_n = b.e_t = b.e_r = 0;
+    b.mill_moment.setZero();
+    std::fill(b.parts.begin(), b.parts.end(), Workspace::PartLoad{});
+    b.books = Workspace::StepBooks{};
+  }
   for_blocks(nc, kContactsPerBlock, m.threads, [&](std::size_t k, std::size_t c0, std::size_t c1) {
     for (std::size_t ci = c0; ci < c1; ++ci) evaluate(m, s, ws, ci, ws.block_sums[k]);
   });
   Workspace::BlockSums total = zero;
   for (const auto& b : ws.block_sums) add(total, b);
 
-  // Each body sums its loads in contact order and keeps its contacts' history
-  // (under a); a spring of its last step that no contact continued lets go of its
-  // energy, heating this body here and its partner after the pass.
-  index_contacts_by_body(s, ws);
+  // Each body sums its loads in contact order; a spring of its last step that no
+  // contact continued lets go of its energy, heating this body here and its
+  // partner after the pass.
   const std::size_t body_blocks = block_count(n, kBodiesPerBlock);
-  ws.released.assign(body_blocks, {});
+  ws.released.resize(body_blocks);
+  for (auto& r : ws.released) {
+    r.lost_t = r.lost_r = 0;
+    r.partner.clear();
+  }
   for_blocks(n, kBodiesPerBlock, m.threads, [&](std::size_t k, std::size_t i0, std::size_t i1) {
     Workspace::Released& rel = ws.released[k];
     for (std::size_t i = i0; i < i1; ++i) {
       Vec3 f = Vec3::Zero(), mo = Vec3::Zero();
       double heat = 0;
-      std::vector<HistoryEntry>& next = ws.next_history[i];
-      next.clear();
       for (int j = ws.by_body_start[i]; j < ws.by_body_start[i + 1]; ++j) {
         const int ref = ws.by_body[j];
         const Workspace::ContactLoad& l = ws.load[ref >= 0 ? ref : -1 - ref];
         if (ref >= 0) {
           f += l.force;
           mo += l.moment_a;
-          next.push_back(ws.next_entry[ref]);
         } else {
           f -= l.force;
           mo += l.moment_b;
@@ -191,7 +214,7 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     total.books.lost_r += rel.lost_r;
     for (const auto& [b, h] : rel.partner) ws.power[b] += h;
   }
-  s.history.swap(ws.next_history);
+  std::swap(s.history, ws.next_history);
 
   ws.e_n = total.e_n;
   ws.e_t = total.e_t;

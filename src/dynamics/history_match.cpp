@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/parallel.hpp"
 #include "dynamics/stages.hpp"
 
 namespace millsim {
@@ -19,7 +20,7 @@ double history_window_cos(const MillModel& m) {
   return std::min(m.merge_cos, std::cos(M_PI / 180));
 }
 
-int take_pair_history(std::vector<HistoryEntry>& prev, int b) {
+int take_pair_history(std::span<HistoryEntry> prev, int b) {
   for (std::size_t ei = 0; ei < prev.size(); ++ei) {
     HistoryEntry& e = prev[ei];
     if (e.b != b) continue;
@@ -32,35 +33,59 @@ int take_pair_history(std::vector<HistoryEntry>& prev, int b) {
 
 // Mesh contacts only: body pairs are matched where their forces are computed
 // (take_pair_history), so the pass over the many pair contacts reads each
-// body's history once.
+// body's history once. A body's mesh contacts sit together in the contact list
+// (the backends report them body by body) and take only that body's entries, so
+// each run of them is matched on its own, runs side by side on threads: the
+// greedy order within a run is the one a sort of all candidates would give it.
 void match_history(const MillModel& m, MillState& s, Workspace& ws) {
   const double window = history_window_cos(m);
-  ws.match.assign(s.contacts.size(), -1);
-  ws.candidates.clear();
-  for (std::size_t ci = 0; ci < s.contacts.size(); ++ci) {
-    const Contact& c = s.contacts[ci];
-    if (c.b >= 0) continue;
-    std::vector<HistoryEntry>& prev = s.history[c.a];
-    for (std::size_t ei = 0; ei < prev.size(); ++ei) {
-      const HistoryEntry& e = prev[ei];
-      if (e.b != c.b) continue;
-      const double d = e.normal.dot(c.normal);
-      if (d >= window) ws.candidates.push_back({d, static_cast<int>(ci), static_cast<int>(ei)});
+  const std::size_t nc = s.contacts.size();
+  ws.match.assign(nc, -1);
+  // Runs of mesh contacts of one body: [run_start[r], run_start[r + 1]).
+  ws.mesh_runs.clear();
+  for (std::size_t ci = 0; ci < nc;) {
+    if (s.contacts[ci].b >= 0) {
+      ++ci;
+      continue;
     }
+    std::size_t cj = ci + 1;
+    while (cj < nc && s.contacts[cj].b < 0 && s.contacts[cj].a == s.contacts[ci].a) ++cj;
+    ws.mesh_runs.push_back({ci, cj});
+    ci = cj;
   }
-  if (ws.candidates.empty()) return;
-  // Best first; ties go to the earlier contact and entry, so the result depends only on the state.
-  std::sort(ws.candidates.begin(), ws.candidates.end(), [](const auto& x, const auto& y) {
-    if (x.dot != y.dot) return x.dot > y.dot;
-    return x.contact != y.contact ? x.contact < y.contact : x.entry < y.entry;
+  constexpr std::size_t kRunsPerBlock = 64;
+  const std::size_t blocks = block_count(ws.mesh_runs.size(), kRunsPerBlock);
+  ws.candidate_blocks.resize(blocks);
+  for_blocks(ws.mesh_runs.size(), kRunsPerBlock, m.threads, [&](std::size_t k, std::size_t r0, std::size_t r1) {
+    std::vector<Workspace::Candidate>& cands = ws.candidate_blocks[k];
+    for (std::size_t r = r0; r < r1; ++r) {
+      const auto [c0, c1] = ws.mesh_runs[r];
+      const std::span<HistoryEntry> prev = s.history[s.contacts[c0].a];
+      cands.clear();
+      for (std::size_t ci = c0; ci < c1; ++ci) {
+        const Contact& c = s.contacts[ci];
+        for (std::size_t ei = 0; ei < prev.size(); ++ei) {
+          const HistoryEntry& e = prev[ei];
+          if (e.b != c.b) continue;
+          const double d = e.normal.dot(c.normal);
+          if (d >= window) cands.push_back({d, static_cast<int>(ci), static_cast<int>(ei)});
+        }
+      }
+      if (cands.empty()) continue;
+      // Best first; ties go to the earlier contact and entry, so the result depends only on the state.
+      std::sort(cands.begin(), cands.end(), [](const auto& x, const auto& y) {
+        if (x.dot != y.dot) return x.dot > y.dot;
+        return x.contact != y.contact ? x.contact < y.contact : x.entry < y.entry;
+      });
+      for (const auto& cand : cands) {
+        if (ws.match[cand.contact] >= 0) continue;
+        HistoryEntry& e = prev[cand.entry];
+        if (e.taken) continue;
+        e.taken = true;
+        ws.match[cand.contact] = cand.entry;
+      }
+    }
   });
-  for (const auto& cand : ws.candidates) {
-    if (ws.match[cand.contact] >= 0) continue;
-    HistoryEntry& e = s.history[s.contacts[cand.contact].a][cand.entry];
-    if (e.taken) continue;
-    e.taken = true;
-    ws.match[cand.contact] = cand.entry;
-  }
 }
 
 }  // namespace millsim

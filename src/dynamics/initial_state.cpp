@@ -171,7 +171,7 @@ MillState state_at(const MillModel& m, const std::vector<Vec3>& positions) {
   s.q.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     s.q[i] = (placed_orientation(m.bodies[i]) * Quat(m.bodies[i].R_bp)).normalized();
-  s.history.resize(n);
+  s.history.reset(n);
   s.time = -m.settle_time;
   return s;
 }

@@ -5,7 +5,8 @@ namespace millsim {
 Workspace::Workspace(const MillModel& m)
     : world(std::make_unique<BulletWorld>(m)), detector(make_detector(m)) {
   const std::size_t n = m.bodies.size();
-  next_history.resize(n);
+  next_history.reset(n);
+  kin.resize(n);
   force.assign(n, Vec3::Zero());
   moment = force;
   parts.resize(m.parts.size());

@@ -29,8 +29,18 @@ struct Workspace {
     int material;
   };
   std::vector<BodyHot> hot;
-  std::vector<RawContact> raw;
-  std::vector<std::vector<HistoryEntry>> next_history;
+  // And this step's motion beside it: one record per body, so a contact reads each
+  // of its bodies from one place (contact_forces.cpp).
+  struct BodyKin {
+    Vec3 x, v, w;
+    BodyHot hot;
+  };
+  std::vector<BodyKin> kin;
+  // Stage 1's scratch: the backend's points and their merged contacts, per block.
+  std::vector<std::vector<RawContact>> raw_blocks;
+  std::vector<std::vector<Contact>> contact_blocks;
+  std::vector<std::size_t> contact_offsets;
+  HistoryTable next_history;
 
   // On each body, from this step's contacts (N, N m about its centre), and the W
   // dissipated at its contacts, every book (heats it: instruments).
@@ -39,13 +49,14 @@ struct Workspace {
   double e_n = 0, e_t = 0, e_r = 0;  // J, stored in the springs after this step's forces
 
   // History matching scratch (history_match.cpp): per contact, the entry of
-  // s.history[a] it continues (-1: new); candidate pairs of mesh contacts.
+  // s.history[a] it continues (-1: new); candidate pairs of mesh contacts, per block of runs.
   std::vector<int> match;
   struct Candidate {
     double dot;
     int contact, entry;
   };
-  std::vector<Candidate> candidates;
+  std::vector<std::vector<Candidate>> candidate_blocks;
+  std::vector<std::pair<std::size_t, std::size_t>> mesh_runs;  // one body's mesh contacts each
 
   // What the charge puts on each mill part this step: force, and moment about the origin.
   struct PartLoad {
@@ -65,7 +76,7 @@ struct Workspace {
 
   // The force stage's scratch (contact_forces.cpp): per contact, what it puts on
   // a (force, moment about a's centre), on b (moment about b's centre, or about the
-  // origin for a mill part; b takes -force) and the heat; its next history entry;
+  // origin for a mill part; b takes -force) and the heat; its slot in the next table;
   // each body's contacts (index, or -1 - index where it is b); per block of
   // contacts, the partial sums; per block of bodies, the springs let go.
   struct ContactLoad {
@@ -73,7 +84,7 @@ struct Workspace {
     double heat;
   };
   std::vector<ContactLoad> load;
-  std::vector<HistoryEntry> next_entry;
+  std::vector<int> slot, slot_fill;  // per contact, its entry in next_history
   std::vector<int> by_body_start, by_body_fill, by_body;
   struct BlockSums {
     double e_n = 0, e_t = 0, e_r = 0;

@@ -1,6 +1,7 @@
 #pragma once
 // MillState: everything that changes during a run. A checkpoint is this struct.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "contact/kinematics.hpp"
@@ -25,6 +26,24 @@ struct HistoryEntry {
   ContactHistory h;
   double e_t = 0, e_r = 0;     // J its springs hold: released to the books if no contact takes it
   bool taken = false;          // set while the next step matches its contacts, one entry to one contact
+};
+
+// The contacts' memory grouped by body a, as one compressed table: body i's entries
+// are entries[start[i] .. start[i+1]). The force stage writes the next step's table
+// in one pass, each contact into its own slot (no per-body lists to grow).
+struct HistoryTable {
+  std::vector<int> start;  // bodies + 1 offsets
+  std::vector<HistoryEntry> entries;
+  void reset(std::size_t bodies) {
+    start.assign(bodies + 1, 0);
+    entries.clear();
+  }
+  std::span<HistoryEntry> operator[](std::size_t i) {
+    return {entries.data() + start[i], entries.data() + start[i + 1]};
+  }
+  std::span<const HistoryEntry> operator[](std::size_t i) const {
+    return {entries.data() + start[i], entries.data() + start[i + 1]};
+  }
 };
 
 // Running energy books (J), all since the drive started (t = 0). Each book is
@@ -60,7 +79,7 @@ struct MillState {
   double mill_torque = 0;  // N m, drive torque about +z this step (= -sum of contact moments)
 
   std::vector<Contact> contacts;             // this step's, in a deterministic order
-  std::vector<std::vector<HistoryEntry>> history;  // per body a
+  HistoryTable history;                       // per body a
   EnergyLedger energy;
 };
 
