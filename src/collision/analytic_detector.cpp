@@ -108,7 +108,7 @@ class AnalyticDetector final : public CollisionDetector {
 
   void detect(const MillModel& m, const MillState& s, std::vector<RawContact>& out) override {
     prepare(s);
-    if (threads_ <= 1) {
+    if (threads_ <= 1 || prim_.size() < 4 * kBodiesPerBlock) {
       pairs(0, order_.size(), out);
       large_pairs(out);
       mesh_pairs(0, prim_.size(), out);
@@ -123,7 +123,8 @@ class AnalyticDetector final : public CollisionDetector {
   }
 
   void detect_blocks(const MillModel& m, const MillState& s, std::vector<std::vector<RawContact>>& blocks) override {
-    if (threads_ <= 1) return CollisionDetector::detect_blocks(m, s, blocks);
+    // A charge of a few blocks is not worth a thread's start (lab-2d: 39 bodies).
+    if (threads_ <= 1 || prim_.size() < 4 * kBodiesPerBlock) return CollisionDetector::detect_blocks(m, s, blocks);
     prepare(s);
     emit_blocks(blocks);
   }
