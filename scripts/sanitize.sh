@@ -14,8 +14,9 @@ export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppress
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 # Left out: the slow or MPI-driven groups (over 10 s each in the release build, several times
 # that here; OpenMPI's own allocations are not ours to suppress): the calibration, the
-# containment run of lab-3d, the diagnosis pipeline, the sweep CLI and compare-configs runs;
+# containment run of lab-3d, the diagnosis pipeline, the sweep CLI and compare-configs runs, the
+# neighbour-list checks (a second detector beside every step of lab-3d);
 # and single tests of over 60 s here (five, and the ledger's two lab-3d cases) (long simulations whose code paths the shorter
 # tests run too).
 ctest --test-dir build-asan --output-on-failure -j2 \
-  -E '^(Calibrate|Containment|DiagnosePipeline|SweepCli|CompareConfigs)\.|^(StaticCharge\.SettlesStaysStill|Planar\.TenSecondsOfLab2d|ConfigurationCheck\.CompareWarnsForADisk|Measurands\.MeasureAndCompareOnARun|MeasureUnclipped\.TheLabGyrosRange|EveryModel/Ledger\..*/lab3d)'
+  -E '^(Calibrate|Containment|DiagnosePipeline|SweepCli|CompareConfigs|NeighbourList)\.|^(StaticCharge\.SettlesStaysStill|Planar\.TenSecondsOfLab2d|ConfigurationCheck\.CompareWarnsForADisk|Measurands\.MeasureAndCompareOnARun|MeasureUnclipped\.TheLabGyrosRange|EveryModel/Ledger\..*/lab3d)'
