@@ -65,8 +65,6 @@ class AnalyticDetector final : public CollisionDetector {
   struct Candidate {
     int part, tri;
   };
-  // Items per block of the threaded loops (core/parallel.hpp); any value gives the same output.
-  static constexpr std::size_t kBodiesPerBlock = 64;
 
  public:
   explicit AnalyticDetector(const MillModel& m) : threads_(m.threads) {
@@ -106,7 +104,7 @@ class AnalyticDetector final : public CollisionDetector {
   // lab-3d's balls then rebuild every 50 to 100 steps (docs/performance.md, Neighbour list).
   static constexpr double kDefaultSkin = 0.1;
 
-  void detect(const MillModel& m, const MillState& s, std::vector<RawContact>& out) override {
+  void detect(const MillModel&, const MillState& s, std::vector<RawContact>& out) override {
     prepare(s);
     if (threads_ <= 1 || prim_.size() < 4 * kBodiesPerBlock) {
       pairs(0, order_.size(), out);
@@ -119,7 +117,6 @@ class AnalyticDetector final : public CollisionDetector {
     for (const auto& b : blocks_) total += b.size();
     out.reserve(total);
     for (const auto& b : blocks_) out.insert(out.end(), b.begin(), b.end());
-    (void)m;
   }
 
   void detect_blocks(const MillModel& m, const MillState& s, std::vector<std::vector<RawContact>>& blocks) override {

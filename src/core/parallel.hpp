@@ -8,6 +8,10 @@
 
 namespace millsim {
 
+// The step's block sizes: fixed, so the block-order sums are the same for any thread count.
+constexpr std::size_t kBodiesPerBlock = 64;
+constexpr std::size_t kContactsPerBlock = 256;
+
 // Calls f(block, begin, end) for every block of `size` items out of n, on up to
 // `threads` threads; blocks are independent.
 template <class F>

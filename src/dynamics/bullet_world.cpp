@@ -14,8 +14,6 @@
 namespace millsim {
 namespace {
 
-constexpr std::size_t kBodiesPerBlock = 64;
-
 // What the contact layer hands the bodies for one tick, and where the tick's
 // result goes: read and written inside Bullet's own passes over the bodies, so
 // that each 1.3 kB btRigidBody is visited twice a tick rather than five times.

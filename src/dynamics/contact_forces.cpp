@@ -16,9 +16,6 @@
 namespace millsim {
 namespace {
 
-// Contacts per block of the evaluation pass: fixes the order of the books' partial sums.
-constexpr std::size_t kContactsPerBlock = 256;
-constexpr std::size_t kBodiesPerBlock = 64;
 
 void evaluate(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, Workspace::BlockSums& sum) {
   Contact& c = s.contacts[ci];

@@ -31,7 +31,6 @@ void hand_forces_to_bullet(const MillModel& m, const MillState& s, Workspace& ws
   const double dt = m.dt;
   const double g2 = m.gravity.squaredNorm();
   // Partial kick sums per fixed block of bodies, added in block order (core/parallel.hpp).
-  constexpr std::size_t kBodiesPerBlock = 64;
   ws.kick_sums.assign(block_count(m.bodies.size(), kBodiesPerBlock), 0.0);
   for_blocks(m.bodies.size(), kBodiesPerBlock, m.threads, [&](std::size_t blk, std::size_t i0, std::size_t i1) {
     double kick = 0;
