@@ -19,6 +19,7 @@ extern "C" void on_diagnose_signal(int) { g_stop.store(true); }
 struct DiagnoseArgs {
   std::string lab, scene, out, effects, library;
   int budget = -1, workers = -1, confirm = 4, cases = 30;
+  double lab_duration = 0, p_none = -1;  // diagnose-blind: the labs' simulation.duration (0 = the library's)
   std::uint64_t seed = 1;
   bool quiet = false, no_pairs = false, no_html = false;
 };
@@ -95,12 +96,25 @@ int coordinate_blind(const sweep::World& w, const DiagnoseArgs& a) {
   const diagnose::EffectsFile fx = diagnose::load_effects(effects_path(a));
   diagnose::Library lib(w, a.scene, fx, {lib_dir, a.workers, false, a.quiet}, &g_stop);
   // The labs keep their run files: each is exported as a lab folder.
-  diagnose::Library labs(w, a.scene, fx, {a.out + "/labs", a.workers, false, a.quiet}, &g_stop, sweep::Keep::Run);
+  // A lab record is usually longer than a library run (the lab's noise then shrinks
+  // by the window ratio, docs/diagnosis.md): --lab-duration replaces the run length.
+  diagnose::EffectsFile fx_lab = fx;
+  if (a.lab_duration > 0) {
+    std::erase_if(fx_lab.sets, [](const std::string& s) { return s.rfind("simulation.duration=", 0) == 0; });
+    char t[40];
+    std::snprintf(t, sizeof t, "%.9g", a.lab_duration);
+    std::string v = t;
+    if (v.find_first_of(".e") == std::string::npos) v += ".0";  // a float key
+    fx_lab.sets.push_back("simulation.duration=" + v);
+  }
+  diagnose::Library labs(w, a.scene, fx_lab, {a.out + "/labs", a.workers, false, a.quiet}, &g_stop, sweep::Keep::Run);
   check_budget(lib, a.cases * (1 + a.confirm), a.budget);
   build(lib, a.quiet);
   diagnose::BlindOptions o;
   o.cases = a.cases;
   o.seed = a.seed;
+  o.p_none = a.p_none;
+  o.lab_duration = a.lab_duration;
   o.pipeline = pipeline(a);
   const nlohmann::json j = diagnose::run_blind(lib, labs, a.out, o);
   lib.session().scheduler().release();
@@ -111,6 +125,8 @@ int coordinate_blind(const sweep::World& w, const DiagnoseArgs& a) {
               s["cases"].get<int>(), a.scene.c_str(), pct(s["top1"]).c_str(), pct(s["top3"]).c_str(),
               pct(s["none_right"]).c_str(), s["none_cases"].get<int>(), pct(s["interval_holds"]).c_str(),
               pct(s["right_diagnoses_with_at_most_1_failing_after"]).c_str());
+  std::printf("  effect cases beyond their weakest detectable strength: %d, top-1 %s, truth in top 3 %s\n",
+              s["detectable_effect_cases"].get<int>(), pct(s["top1_detectable"]).c_str(), pct(s["top3_detectable"]).c_str());
   std::printf("  -> %s/blind.json, cases.csv, confusion.csv, confusion.png\n", a.out.c_str());
   return g_stop.load() ? 130 : 0;
 }
@@ -150,6 +166,9 @@ void add_diagnose_blind_command(CLI::App& app) {
   common(cmd, *a);
   cmd->add_option("--cases", a->cases, "Cases to draw")->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", a->seed, "Seed of the draws");
+  cmd->add_option("--lab-duration", a->lab_duration, "The labs' run length, s (default: the library's)")->check(CLI::PositiveNumber);
+  cmd->add_option("--p-none", a->p_none, "Chance a case has no effect (default: 1 / (effects + 1), as likely as any one effect)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("!--no-case-reports", a->no_html, "Write report.html per case (default: report.json only)");
   cmd->callback([a] {
     check_output_path("--out", a->out, {a->scene, a->effects}, OutputKind::Folder);

@@ -44,7 +44,7 @@ std::vector<BlindCase> draw_cases(const EffectsFile& fx, const BlindOptions& o) 
   return out;
 }
 
-nlohmann::json score_case(const BlindCase& c, const nlohmann::json& rep) {
+nlohmann::json score_case(const BlindCase& c, const nlohmann::json& rep, const Effect* truth) {
   nlohmann::json s;
   const std::string verdict = rep["verdict"].get<std::string>();
   // What the diagnosis says in one word: "none" (no gap), an effect, a pair, or "unexplained".
@@ -73,6 +73,14 @@ nlohmann::json score_case(const BlindCase& c, const nlohmann::json& rep) {
         s["ci95"] = st["ci95"];
         s["interval_holds"] = st["ci95"][0].get<double>() <= c.strength && c.strength <= st["ci95"][1].get<double>();
       }
+  // Whether the drawn strength lies beyond the weakest strength this record could
+  // show (its expected shift beats the no-gap penalty): below it "no gap" is the
+  // honest answer, and the summary counts such cases apart as well as together.
+  if (truth && rep.contains("detectability") && rep["detectability"].contains(c.truth)) {
+    const auto& wd = rep["detectability"][c.truth]["weakest_detectable"];
+    s["weakest_detectable"] = wd;
+    s["detectable"] = !wd.is_null() && std::abs(axis(*truth, c.strength)) >= std::abs(axis(*truth, wd.get<double>()));
+  }
   const auto& conf = rep["confirmation"];
   s["failing_before"] = rep["failing_base"];
   s["failing_after"] = conf.contains("failing_after") ? conf["failing_after"] : nlohmann::json();
@@ -119,7 +127,7 @@ nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, co
     PipelineOptions po = o.pipeline;
     po.confirm_seed0 = 3000000 + 100 * static_cast<std::int64_t>(c.index);
     const nlohmann::json rep = diagnose_lab(lib, lab, dir, po);
-    nlohmann::json s = score_case(c, rep);
+    nlohmann::json s = score_case(c, rep, c.truth == "none" ? nullptr : by_name.at(c.truth));
     s["case"] = c.index;
     s["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     s["confirm_runs"] = rep["confirmation"].value("runs_done", 0);
@@ -129,7 +137,7 @@ nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, co
   }
   // The summary against the bars.
   int n = 0, top1 = 0, top3 = 0, none_n = 0, none_ok = 0, eff_n = 0, held = 0, held_n = 0, right = 0, right_ok = 0,
-      said_none_wrongly = 0;
+      said_none_wrongly = 0, det_n = 0, det_top1 = 0, det_top3 = 0;
   for (const auto& r : rows) {
     if (r.contains("error")) continue;
     ++n;
@@ -141,6 +149,11 @@ nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, co
     } else {
       ++eff_n;
       said_none_wrongly += r["said"] == "none";
+      if (r.value("detectable", false)) {
+        ++det_n;
+        det_top1 += r["top1"].get<bool>();
+        det_top3 += r["top3"].get<bool>();
+      }
       if (r.contains("interval_holds")) {
         ++held_n;
         held += r["interval_holds"].get<bool>();
@@ -159,6 +172,9 @@ nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, co
                             {"none_right", frac(none_ok, none_n)},
                             {"effect_cases", eff_n},
                             {"effect_cases_said_none", said_none_wrongly},
+                            {"detectable_effect_cases", det_n},
+                            {"top1_detectable", frac(det_top1, det_n)},
+                            {"top3_detectable", frac(det_top3, det_n)},
                             {"interval_holds", frac(held, held_n)},
                             {"right_diagnoses_with_at_most_1_failing_after", frac(right_ok, right)}};
   // Confusion: truth (rows) against what was said (columns).
@@ -177,15 +193,18 @@ nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, co
     if (static_cast<std::size_t>(ri) < labels.size() && static_cast<std::size_t>(ci) < cols.size()) m[ri][ci] += 1;
   }
   nlohmann::json j = {{"summary", summary}, {"cases", rows}, {"confusion", {{"rows_truth", labels}, {"cols_said", cols}, {"counts", m}}},
-                      {"library", lib.session().catalogue().path()}, {"seed", o.seed}};
+                      {"library", lib.session().catalogue().path()}, {"seed", o.seed},
+                      {"p_none", o.p_none >= 0 ? o.p_none : 1.0 / (lib.effects().effects.size() + 1)},
+                      {"lab_duration_s", o.lab_duration > 0 ? nlohmann::json(o.lab_duration) : nlohmann::json()}};
   measure::write_json(out + "/blind.json", j);
   {
     std::ostringstream f;
-    f << "case,truth,strength,said,truth_rank,top1,top3,fitted,ci_lo,ci_hi,interval_holds,failing_before,failing_after,wall_s\n";
+    f << "case,truth,strength,weakest_detectable,said,truth_rank,top1,top3,fitted,ci_lo,ci_hi,interval_holds,failing_before,failing_after,wall_s\n";
     for (const auto& r : rows) {
       if (r.contains("error")) continue;
       auto v = [&](const char* k) { return r.contains(k) && !r[k].is_null() ? r[k].dump() : std::string(); };
-      f << r["case"] << "," << r["truth"].get<std::string>() << "," << v("strength") << "," << r["said"].get<std::string>()
+      f << r["case"] << "," << r["truth"].get<std::string>() << "," << v("strength") << "," << v("weakest_detectable") << ","
+        << r["said"].get<std::string>()
         << "," << r["truth_rank"] << "," << r["top1"] << "," << r["top3"] << "," << v("fitted") << ","
         << (r.contains("ci95") ? r["ci95"][0].dump() + "," + r["ci95"][1].dump() : std::string(",")) << ","
         << v("interval_holds") << "," << v("failing_before") << "," << v("failing_after") << "," << v("wall_s") << "\n";

@@ -16,6 +16,7 @@ struct BlindOptions {
   int cases = 30;
   std::uint64_t seed = 1;
   double p_none = -1;  // chance a case has no effect; < 0: 1 / (effects + 1), as likely as any one effect
+  double lab_duration = 0;  // reported only: the labs' run length when it is not the library's
   PipelineOptions pipeline;
 };
 
@@ -33,6 +34,8 @@ std::vector<BlindCase> draw_cases(const EffectsFile& fx, const BlindOptions& o);
 nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, const BlindOptions& o);
 
 // One case's score from its report: {"top1", "top3", "interval_holds", "none_right", ...}.
-nlohmann::json score_case(const BlindCase& c, const nlohmann::json& report);
+// `truth`: the drawn effect (nullptr for none), to place its strength against the
+// report's weakest detectable strength.
+nlohmann::json score_case(const BlindCase& c, const nlohmann::json& report, const Effect* truth = nullptr);
 
 }  // namespace millsim::diagnose

@@ -278,6 +278,50 @@ TEST(DiagnoseEffects, BlindDrawsAreFixedBySeedAndInsideThePriors) {
   EXPECT_LT(none, 70);
 }
 
+TEST(DiagnoseEffects, BlindDrawsFollowTheChanceOfNone) {
+  Synthetic s;
+  diagnose::BlindOptions o;
+  o.cases = 400;
+  o.seed = 11;
+  o.p_none = 0.5;
+  int none = 0;
+  for (const auto& c : diagnose::draw_cases(s.fx, o)) none += c.truth == "none";
+  // Binomial(400, 0.5): 200 expected, sd 10.
+  EXPECT_GT(none, 160);
+  EXPECT_LT(none, 240);
+  o.p_none = 0;
+  for (const auto& c : diagnose::draw_cases(s.fx, o)) EXPECT_NE(c.truth, "none");
+}
+
+// A case is "detectable" when its drawn strength lies at least as far from the null,
+// on the effect's axis, as the report's weakest detectable strength.
+TEST(DiagnoseBlind, ACaseIsDetectableBeyondTheWeakestDetectableStrength) {
+  Synthetic s;
+  const Effect& e = s.fx.effects[0];  // null 0, prior 0.2 to 1
+  nlohmann::json rep = {{"verdict", "no gap"},
+                        {"best", "none"},
+                        {"ranking", nlohmann::json::array({{{"model", "none"}}})},
+                        {"detectability", {{"linear_a", {{"weakest_detectable", 0.5}}}}},
+                        {"failing_base", 0},
+                        {"confirmation", nlohmann::json::object()}};
+  diagnose::BlindCase c;
+  c.truth = "linear_a";
+  c.strength = 0.4;
+  nlohmann::json r = diagnose::score_case(c, rep, &e);
+  EXPECT_FALSE(r["detectable"].get<bool>());
+  EXPECT_EQ(r["weakest_detectable"].get<double>(), 0.5);
+  EXPECT_FALSE(r["top1"].get<bool>());
+  c.strength = 0.6;
+  EXPECT_TRUE(diagnose::score_case(c, rep, &e)["detectable"].get<bool>());
+  // An effect no strength in its prior makes visible is never detectable.
+  rep["detectability"]["linear_a"]["weakest_detectable"] = nullptr;
+  EXPECT_FALSE(diagnose::score_case(c, rep, &e)["detectable"].get<bool>());
+  // Without the effect (a "none" case) there is nothing to place.
+  c.truth = "none";
+  EXPECT_FALSE(diagnose::score_case(c, rep)["none_right"].is_null());
+  EXPECT_FALSE(diagnose::score_case(c, rep).contains("detectable"));
+}
+
 TEST(DiagnoseReport, Base64) {
   EXPECT_EQ(diagnose::base64(""), "");
   EXPECT_EQ(diagnose::base64("M"), "TQ==");

@@ -116,10 +116,17 @@ TEST(DiagnosePipeline, ASaturatingGyroIsFoundAndTheReportRenders) {
 
   // Three blind cases against the same library: only their labs and confirmations run.
   r = run_millsim(d, "diagnose-blind --scene " + kScene + " --effects " + d / "effects.toml --cases 3 --seed 5 --out " +
-                         d / "blind --library " + d / "lib -j 2 --confirm-seeds 1 -q");
+                         d / "blind --library " + d / "lib -j 2 --confirm-seeds 1 -q --lab-duration 9.5");
   ASSERT_EQ(r.rc, 0) << r.out << r.err;
   const nlohmann::json b = read_json(d / "blind/blind.json");
   EXPECT_EQ(b["summary"]["cases"].get<int>(), 3);
+  EXPECT_EQ(b["lab_duration_s"].get<double>(), 9.5);
+  // The labs ran for --lab-duration, the library for its own 8 s: the lab's window is
+  // the longer, by 1.5 s.
+  const nlohmann::json c0 = read_json(d / "blind/cases/case-000/report.json");
+  const double ratio = c0["window_ratio_library_to_lab"].get<double>();
+  EXPECT_LT(ratio, 0.95);
+  EXPECT_GT(ratio, 0.5);
   double total = 0;
   for (const auto& row : b["confusion"]["counts"])
     for (const auto& c : row) total += c.get<double>();
