@@ -62,6 +62,16 @@ nlohmann::json score_case(const BlindCase& c, const nlohmann::json& rep, const E
     }
   }
   s["truth_rank"] = truth_rank;
+  // The family: an effect whose look-alike (same family) is said counts as a family hit.
+  const std::string fam = truth ? (truth->family.empty() ? truth->name : truth->family) : c.truth;
+  std::string said_fam = said;
+  if (verdict == "effect" && !rep["ranking"].empty()) said_fam = rep["ranking"][0].value("family", said);
+  s["top1_family"] = said_fam == fam;
+  bool fam3 = false;
+  rank = 0;
+  for (const auto& r : rep["ranking"])
+    if (++rank <= 3) fam3 = fam3 || r.value("family", r["model"].get<std::string>()) == fam;
+  s["top3_family"] = fam3;
   s["top3"] = truth_rank >= 1 && truth_rank <= 3;
   s["none_case"] = c.truth == "none";
   s["none_right"] = c.truth == "none" && said == "none";
@@ -137,12 +147,14 @@ nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, co
   }
   // The summary against the bars.
   int n = 0, top1 = 0, top3 = 0, none_n = 0, none_ok = 0, eff_n = 0, held = 0, held_n = 0, right = 0, right_ok = 0,
-      said_none_wrongly = 0, det_n = 0, det_top1 = 0, det_top3 = 0;
+      said_none_wrongly = 0, det_n = 0, det_top1 = 0, det_top3 = 0, fam1 = 0, fam3 = 0;
   for (const auto& r : rows) {
     if (r.contains("error")) continue;
     ++n;
     top1 += r["top1"].get<bool>();
     top3 += r["top3"].get<bool>();
+    fam1 += r.value("top1_family", false);
+    fam3 += r.value("top3_family", false);
     if (r["none_case"].get<bool>()) {
       ++none_n;
       none_ok += r["none_right"].get<bool>();
@@ -168,6 +180,8 @@ nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, co
   nlohmann::json summary = {{"cases", n},
                             {"top1", frac(top1, n)},
                             {"top3", frac(top3, n)},
+                            {"top1_family", frac(fam1, n)},
+                            {"top3_family", frac(fam3, n)},
                             {"none_cases", none_n},
                             {"none_right", frac(none_ok, none_n)},
                             {"effect_cases", eff_n},

@@ -44,6 +44,12 @@ std::string joined_names(const std::vector<const Effect*>& effects) {
   return joined_names(names);
 }
 
+std::string joined_families(const std::vector<const Effect*>& effects) {
+  std::vector<std::string> names;
+  for (const Effect* e : effects) names.push_back(e->family.empty() ? e->name : e->family);
+  return effects.empty() ? std::string("none") : joined_names(names);
+}
+
 std::string strength_text(const Effect& e, double s) {
   char b[64];
   if (e.integer) std::snprintf(b, sizeof b, "%lld", static_cast<long long>(std::llround(s)));
@@ -134,6 +140,9 @@ EffectsFile load_effects(const std::string& path) {
       r.fail("name", "must be a word (not \"none\" or \"base\"; no spaces, commas or '+')");
     if (!names.insert(e.name).second) r.fail("name", "\"" + e.name + "\" is named twice");
     e.doc = r.string("doc");
+    e.family = r.string("family", "");
+    if (e.family == "none" || e.family == "base" || e.family.find_first_of(" ,+\"") != std::string::npos)
+      r.fail("family", "must be a word (not \"none\" or \"base\"; no spaces, commas or '+')");
     e.unit = r.string("unit", "");
     e.sets = r.strings("set");
     bool uses = false;

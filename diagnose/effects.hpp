@@ -12,6 +12,9 @@ namespace millsim::diagnose {
 
 struct Effect {
   std::string name, doc, unit;
+  // Effects whose signatures are alike by construction (three rolling-resistance
+  // laws) share a family; the blind check scores the family as well as the effect.
+  std::string family;             // "" = its own name
   std::vector<std::string> sets;  // overrides; "{s}" stands for the strength
   double null_value = 0;          // the strength at which the scene is the base scene
   double lo = 0, hi = 0;          // prior range
@@ -36,6 +39,8 @@ EffectsFile load_effects(const std::string& path);
 // the ranking spell it.
 std::string joined_names(const std::vector<std::string>& names);
 std::string joined_names(const std::vector<const Effect*>& effects);
+// The effects' families joined by '+' ("none" for the base scene).
+std::string joined_families(const std::vector<const Effect*>& effects);
 
 // The strength as the text that replaces {s}: integers without a decimal point.
 std::string strength_text(const Effect& e, double s);

@@ -540,7 +540,7 @@ nlohmann::json to_json(const Diagnosis& d) {
                          {"significant", g.significant}});
   j["failing_base"] = failing(d.gaps);
   for (const auto& f : d.ranking) {
-    nlohmann::json e{{"model", f.label()}, {"score", f.score}, {"m2ll", f.m2ll}, {"chi2", f.chi2},
+    nlohmann::json e{{"model", f.label()}, {"family", joined_families(f.effects)}, {"score", f.score}, {"m2ll", f.m2ll}, {"chi2", f.chi2},
                      {"p_residual", f.p_residual}, {"weight", f.weight}};
     for (std::size_t k = 0; k < f.effects.size(); ++k)
       e["strengths"].push_back({{"effect", f.effects[k]->name},

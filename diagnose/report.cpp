@@ -245,7 +245,7 @@ void write_report(const std::string& out, const nlohmann::json& rep, const nlohm
     << " Weakest detectable: the strength nearest the null whose change alone would beat the base by that"
        " penalty, against this record's noise; shift at prior end: the change across the whole prior, in units"
        " of that noise."
-    << "</p><table id=\"ranking\"><tr><th>rank</th><th class=\"l\">model</th><th>weight</th><th>score</th>"
+    << "</p><table id=\"ranking\"><tr><th>rank</th><th class=\"l\">model</th><th class=\"l\">family</th><th>weight</th><th>score</th>"
        "<th>residual chi2</th><th>p (residual)</th><th class=\"l\">fitted strength (95 %)</th>"
        "<th>weakest detectable</th><th>shift at prior end</th></tr>\n";
   int rank = 0;
@@ -255,8 +255,8 @@ void write_report(const std::string& out, const nlohmann::json& rep, const nlohm
       for (const auto& s : r["strengths"])
         st += esc(s["effect"].get<std::string>()) + " = " + num(s["value"]) + " [" + num(s["ci95"][0]) + ", " +
               num(s["ci95"][1]) + "] " + esc(s["unit"].get<std::string>()) + "; ";
-    h << "<tr><td>" << ++rank << "</td><td class=\"l\">" << esc(r["model"].get<std::string>()) << "</td><td>"
-      << num(r["weight"], "%.3f") << "</td><td>" << num(r["score"], "%.2f") << "</td><td>" << num(r["chi2"], "%.1f")
+    h << "<tr><td>" << ++rank << "</td><td class=\"l\">" << esc(r["model"].get<std::string>()) << "</td><td class=\"l\">"
+      << esc(r.value("family", r["model"].get<std::string>())) << "</td><td>" << num(r["weight"], "%.3f") << "</td><td>" << num(r["score"], "%.2f") << "</td><td>" << num(r["chi2"], "%.1f")
       << "</td><td>" << num(r["p_residual"], "%.2g") << "</td><td class=\"l\">" << st << "</td>";
     const std::string m = r["model"].get<std::string>();
     if (rep.contains("detectability") && rep["detectability"].contains(m))

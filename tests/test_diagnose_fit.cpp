@@ -322,6 +322,45 @@ TEST(DiagnoseBlind, ACaseIsDetectableBeyondTheWeakestDetectableStrength) {
   EXPECT_FALSE(diagnose::score_case(c, rep).contains("detectable"));
 }
 
+// Look-alike effects share a family: saying the truth's look-alike is a family hit,
+// not a top-1 hit; saying "no gap" for an effect is neither.
+TEST(DiagnoseBlind, ALookAlikeIsAFamilyHit) {
+  Synthetic s;
+  s.fx.effects[0].family = "linear";
+  s.fx.effects[1].family = "linear";
+  const auto fam = [&](int k) { return diagnose::joined_families({&s.fx.effects[k]}); };
+  EXPECT_EQ(fam(0), "linear");
+  EXPECT_EQ(fam(2), "curved");  // no family: its own name
+  EXPECT_EQ(diagnose::joined_families({}), "none");
+  const nlohmann::json rep = {{"verdict", "effect"},
+                              {"best", "linear_b"},
+                              {"ranking", nlohmann::json::array({{{"model", "linear_b"}, {"family", fam(1)}},
+                                                                 {{"model", "curved"}, {"family", fam(2)}, {"strengths", {{{"value", 0.5}, {"ci95", {0.3, 0.7}}}}}},
+                                                                 {{"model", "none"}, {"family", "none"}},
+                                                                 {{"model", "linear_a"}, {"family", fam(0)}, {"strengths", {{{"value", 0.45}, {"ci95", {0.3, 0.6}}}}}}})},
+                              {"failing_base", 2},
+                              {"confirmation", nlohmann::json::object()}};
+  diagnose::BlindCase c;
+  c.truth = "linear_a";
+  c.strength = 0.5;
+  nlohmann::json r = diagnose::score_case(c, rep, &s.fx.effects[0]);
+  EXPECT_FALSE(r["top1"].get<bool>());
+  EXPECT_FALSE(r["top3"].get<bool>());
+  EXPECT_EQ(r["truth_rank"].get<int>(), 4);
+  EXPECT_TRUE(r["top1_family"].get<bool>());
+  EXPECT_TRUE(r["top3_family"].get<bool>());
+  c.truth = "curved";
+  r = diagnose::score_case(c, rep, &s.fx.effects[2]);
+  EXPECT_FALSE(r["top1_family"].get<bool>());
+  EXPECT_TRUE(r["top3_family"].get<bool>());
+  nlohmann::json nogap = rep;
+  nogap["verdict"] = "no gap";
+  c.truth = "linear_a";
+  EXPECT_FALSE(diagnose::score_case(c, nogap, &s.fx.effects[0])["top1_family"].get<bool>());
+  c.truth = "none";
+  EXPECT_TRUE(diagnose::score_case(c, nogap)["top1_family"].get<bool>());
+}
+
 TEST(DiagnoseReport, Base64) {
   EXPECT_EQ(diagnose::base64(""), "");
   EXPECT_EQ(diagnose::base64("M"), "TQ==");
