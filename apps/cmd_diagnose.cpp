@@ -21,7 +21,7 @@ struct DiagnoseArgs {
   int budget = -1, workers = -1, confirm = 4, cases = 30;
   double lab_duration = 0, p_none = -1;  // diagnose-blind: the labs' simulation.duration (0 = the library's)
   std::uint64_t seed = 1;
-  bool quiet = false, no_pairs = false, no_html = false;
+  bool quiet = false, no_pairs = false, no_html = false, whole = false;
 };
 
 // The effects file beside the scene when none is named: effects-STEM.toml.
@@ -59,6 +59,7 @@ diagnose::PipelineOptions pipeline(const DiagnoseArgs& a) {
   o.confirm_seeds = a.confirm;
   o.html = !a.no_html;
   o.fit.allow_pairs = !a.no_pairs;
+  o.pieces = !a.whole;
   return o;
 }
 
@@ -139,6 +140,8 @@ void common(CLI::App* cmd, DiagnoseArgs& a) {
   cmd->add_option("--budget", a.budget, "Most runs this command may start (library and confirmations); refused before any run");
   cmd->add_option("--workers,-j", a.workers, "Runs at once on this machine (default: the cores)");
   cmd->add_option("--confirm-seeds", a.confirm, "Fresh seeds of the best effect's confirmation (0 = none)");
+  cmd->add_flag("--whole-record", a.whole,
+                "Measure a long lab record whole, not in pieces as long as the library's runs (biased: docs/diagnosis.md)");
   cmd->add_flag("--no-pairs", a.no_pairs, "Do not try pairs of effects when no single one explains the gap");
   cmd->add_flag("--quiet,-q", a.quiet, "No progress line");
 }

@@ -46,6 +46,18 @@ std::vector<Feature> features(const nlohmann::json& m) {
     for (const char* k : {"amplitude_at_1_Nm", "amplitude_at_2_Nm", "amplitude_at_lifters_Nm"})
       if (number(m["drive_torque_spectrum"], k))
         add(std::string("torque.spectrum_") + k, "torque", m["drive_torque_spectrum"][k].get<double>());
+  // A record measured in pieces (lab_pieces): each measurand is the pieces' mean,
+  // and one the pieces lack is left out.
+  if (m.contains("pieces") && m["pieces"].contains("features")) {
+    const auto& pf = m["pieces"]["features"];
+    std::vector<Feature> kept;
+    for (Feature f : out)
+      if (pf.contains(f.name) && pf[f.name].is_number()) {
+        f.value = pf[f.name].get<double>();
+        kept.push_back(f);
+      }
+    out = std::move(kept);
+  }
   return out;
 }
 
@@ -62,7 +74,23 @@ bool is_thesis_moment(const std::string& n) {
   return false;
 }
 
+void add_pieces(nlohmann::json& m, const std::vector<nlohmann::json>& pieces, double from, double length) {
+  std::map<std::string, double> sum;
+  std::map<std::string, int> n;
+  for (const auto& p : pieces)
+    for (const auto& f : features(p)) {
+      sum[f.name] += f.value;
+      ++n[f.name];
+    }
+  nlohmann::json means = nlohmann::json::object();
+  for (const auto& [k, v] : sum)
+    if (n[k] == static_cast<int>(pieces.size())) means[k] = v / n[k];
+  m["pieces"] = {{"length_s", length}, {"count", static_cast<int>(pieces.size())}, {"from_s", from}, {"features", means}};
+}
+
 double window_length(const nlohmann::json& m) {
+  if (m.contains("pieces") && m["pieces"].contains("count"))
+    return m["pieces"]["count"].get<int>() * m["pieces"]["length_s"].get<double>();
   if (m.contains("window_s") && m["window_s"].is_array() && m["window_s"].size() == 2)
     return m["window_s"][1].get<double>() - m["window_s"][0].get<double>();
   return NAN;

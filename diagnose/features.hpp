@@ -27,6 +27,16 @@ std::map<std::string, double> feature_map(const nlohmann::json& measure);
 bool is_thesis_moment(const std::string& name);
 
 // The window a measure JSON covers (s): the noise of a mean scales with 1/length.
+// For a record measured in pieces, the pieces' total length.
 double window_length(const nlohmann::json& measure);
+
+// A lab record longer than the library's runs, measured the way the library measures:
+// cut into `count` pieces of `length` s from `from` on, every measurand averaged over
+// them (docs/diagnosis.md, The lab's own noise). Estimators of a finite record
+// depend on its length (a spectrum line's amplitude carries the broadband noise
+// under it, an sd of a correlated series is biased low), so a 300 s record set
+// against 60 s runs would show gaps that are only the difference in length. Adds
+// "pieces" to `measure`: {length_s, count, from_s, features: {name: mean}}.
+void add_pieces(nlohmann::json& measure, const std::vector<nlohmann::json>& piece_measures, double from, double length);
 
 }  // namespace millsim::diagnose

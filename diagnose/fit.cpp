@@ -54,6 +54,12 @@ std::string key_of(const std::string& label, const std::vector<double>& s) {
 
 }  // namespace
 
+double Groups::window() const {
+  std::vector<double> w = windows;
+  std::sort(w.begin(), w.end());
+  return w.empty() ? NAN : w[w.size() / 2];
+}
+
 std::string ModelFit::label() const {
   return effects.empty() ? "none" : joined_names(effects);
 }
@@ -299,8 +305,13 @@ Eigen::VectorXd restrict(const Eigen::VectorXd& v, const std::vector<int>& idx) 
   return r;
 }
 
+// h is floored at the base model's 1 / base_seeds. An effect's quadratic pools the
+// base runs with its own, so near its null h(x) falls below the base's: without the
+// floor, log det C credits the effect for being surer, not for explaining the gap,
+// and against a long lab record (where the library's noise is the larger part) that
+// beat the penalty: a record without an effect was given one at a tenth of its axis.
 double eval(const Context& c, const Eigen::VectorXd& pred, double h, double* chi2) {
-  return m2ll(c.lab.y - pred, c.nm.calibration * (c.lab.cov + h * c.s), chi2);
+  return m2ll(c.lab.y - pred, c.nm.calibration * (c.lab.cov + std::max(h, c.h_base) * c.s), chi2);
 }
 
 ModelFit fit_single(const Context& c, const Response& r) {
@@ -386,9 +397,7 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
   for (const auto& f : features(lab_measure))
     if (std::find(names.begin(), names.end(), f.name) != names.end()) ordered.push_back(f.name);
   d.noise = noise_model(g, ordered);
-  std::vector<double> w = g.windows;
-  std::sort(w.begin(), w.end());
-  const double lib_window = w.empty() ? NAN : w[w.size() / 2];
+  const double lib_window = g.window();
   d.lab = lab_data(lab_measure, source, d.noise, lib_window);
   const LabData& lab = d.lab;
   d.window_ratio = std::isfinite(window_length(lab_measure)) ? lib_window / window_length(lab_measure) : NAN;
@@ -441,7 +450,7 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
     const Eigen::VectorXd f0 = restrict(r.at(0.0), c.idx);
     auto shift2 = [&](double x) {
       const Eigen::VectorXd dx = restrict(r.at(x), c.idx) - f0;
-      return dx.dot((d.noise.calibration * (lab.cov + r.h(x) * c.s)).llt().solve(dx));
+      return dx.dot((d.noise.calibration * (lab.cov + std::max(r.h(x), c.h_base) * c.s)).llt().solve(dx));
     };
     nlohmann::json e = {{"weakest_detectable", nullptr}, {"shift_at_prior_end", std::sqrt(shift2(1.0))}};
     // From the null outwards along the prior: the first strength whose shift beats the penalty.

@@ -99,6 +99,7 @@ struct Groups {
   std::vector<std::vector<double>> strengths;
   std::vector<std::vector<std::map<std::string, double>>> runs;
   std::vector<double> windows;
+  double window() const;  // the library runs' median window (s); NaN without one
   int base = -1;
 };
 Groups library_groups(const std::vector<LibraryRun>& runs, const EffectsFile& fx);

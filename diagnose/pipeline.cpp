@@ -78,9 +78,24 @@ nlohmann::json gaps_json(const std::vector<Gap>& g) {
 int confirmation_runs(const PipelineOptions& o) { return o.confirm_seeds; }
 
 nlohmann::json diagnose_lab(Library& lib, const std::string& lab_spec, const std::string& out, const PipelineOptions& o) {
-  const measure::MeasureSet lab = measure::load_measure_set(lab_spec, measure::LoadOptions{});
+  measure::MeasureSet lab = measure::load_measure_set(lab_spec, measure::LoadOptions{});
   const std::vector<LibraryRun> all = lib.runs();
   const Groups g = library_groups(all, lib.effects());
+  // A record at least twice the library's runs is measured in pieces as long as they
+  // are, so every estimator means the same on both sides (features.hpp, add_pieces).
+  const double piece = g.window(), w = window_length(lab.summary);
+  if (lab.series && o.pieces && std::isfinite(piece) && piece > 0 && std::isfinite(w) && w >= 2 * piece) {
+    const int n = static_cast<int>(std::floor(w / piece + 1e-9));
+    const double t0 = lab.summary["window_s"][0].get<double>();
+    std::vector<nlohmann::json> parts;
+    for (int k = 0; k < n; ++k) {
+      measure::LoadOptions lo;
+      lo.from = t0 + k * piece;
+      lo.to = t0 + (k + 1) * piece;
+      parts.push_back(measure::load_measure_set(lab_spec, lo).summary);
+    }
+    add_pieces(lab.summary, parts, t0, piece);
+  }
   const Diagnosis d = diagnose(g, lib.effects(), lab.summary, lab_spec, o.fit);
 
   nlohmann::json rep = to_json(d);
@@ -88,6 +103,10 @@ nlohmann::json diagnose_lab(Library& lib, const std::string& lab_spec, const std
   rep["scene"] = lib.scene();
   rep["effects_file"] = lib.effects().source;
   rep["signals"] = signals(lab);
+  rep["lab_pieces"] = lab.summary.contains("pieces")
+                          ? nlohmann::json{{"count", lab.summary["pieces"]["count"]}, {"length_s", lab.summary["pieces"]["length_s"]},
+                                           {"from_s", lab.summary["pieces"]["from_s"]}}
+                          : nlohmann::json();
   std::vector<std::string> unused;
   for (const auto& f : features(lab.summary))
     if (std::find(d.names.begin(), d.names.end(), f.name) == d.names.end()) unused.push_back(f.name);

@@ -16,6 +16,7 @@ struct PipelineOptions {
   int confirm_seeds = 4;              // fresh seeds for the before/after check; 0 = none
   std::int64_t confirm_seed0 = 2000001;  // the first of them (library seeds stay below 1000000)
   bool html = true;                   // report.html and its figures; false: report.json only
+  bool pieces = true;                 // a long record measured in library-length pieces (add_pieces)
   DiagnoseOptions fit;
 };
 

@@ -10,6 +10,7 @@
 
 #include "diagnose/blind.hpp"
 #include "diagnose/effects.hpp"
+#include "diagnose/features.hpp"
 #include "diagnose/fit.hpp"
 #include "diagnose/report.hpp"
 
@@ -166,6 +167,33 @@ TEST(DiagnoseFit, TheBaseSceneSaysNoGap) {
     EXPECT_EQ(d.ranking.size(), 4u);  // none and the three effects; no pairs without a need
   }
   EXPECT_GE(none, 36) << none << " of " << trials;
+}
+
+// An effect's quadratic pools the base runs with its own, so near its null its
+// prediction is surer than the base's seed mean. That must not let it beat the base
+// on a record of the base: a fit may not be credited with less noise than the base
+// model's (h(x) is floored at 1 / base_seeds). A long record (window 10 x the
+// library's) makes the library's noise the larger part, where this showed.
+TEST(DiagnoseFit, AnEffectNearItsNullIsNoSurerThanTheBase) {
+  Synthetic s;
+  const auto lib = s.library();
+  std::vector<double> mean(F, 0.0);
+  int n = 0;
+  for (const auto& r : lib)
+    if (r.effects.empty() && r.origin == "library") {
+      const auto f = diagnose::feature_map(r.measure);
+      int j = 0;
+      for (const char* k : {"E_p.mean", "E_p.sd", "E_p.skewness", "E_k.mean", "E_k.sd", "E_k.skewness"}) mean[j++] += f.at(k);
+      ++n;
+    }
+  for (double& v : mean) v /= n;
+  const auto d = diagnose::diagnose(diagnose::library_groups(lib, s.fx), s.fx, as_measure(mean, 500), "synthetic");
+  ASSERT_EQ(d.ranking.front().label(), "none");
+  double none_m2ll = NAN;
+  for (const auto& f : d.ranking)
+    if (f.effects.empty()) none_m2ll = f.m2ll;
+  for (const auto& f : d.ranking) EXPECT_GE(f.m2ll, none_m2ll - 1e-9) << f.label();
+  EXPECT_EQ(d.verdict, "no gap");
 }
 
 TEST(DiagnoseFit, AGapNoEffectCanMakeIsNoneOfThese) {
@@ -359,6 +387,28 @@ TEST(DiagnoseBlind, ALookAlikeIsAFamilyHit) {
   EXPECT_FALSE(diagnose::score_case(c, nogap, &s.fx.effects[0])["top1_family"].get<bool>());
   c.truth = "none";
   EXPECT_TRUE(diagnose::score_case(c, nogap)["top1_family"].get<bool>());
+}
+
+// A record measured in pieces: each measurand is the pieces' mean, one a piece lacks
+// is dropped, and the window is the pieces' total length (not the record's).
+TEST(DiagnoseFeatures, ARecordInPiecesIsThePiecesMean) {
+  nlohmann::json whole = as_measure({3.0, 0.4, 0.2, 0.1, 0.08, 1.5}, 130);
+  std::vector<nlohmann::json> parts = {as_measure({2.0, 0.3, 0.1, 0.1, 0.07, 1.0}, 60),
+                                       as_measure({4.0, 0.5, 0.3, 0.3, 0.09, 2.0}, 60)};
+  parts[1]["E_k"].erase("skewness");
+  diagnose::add_pieces(whole, parts, 5.0, 60.0);
+  const auto f = diagnose::feature_map(whole);
+  EXPECT_DOUBLE_EQ(f.at("E_p.mean"), 3.0);
+  EXPECT_DOUBLE_EQ(f.at("E_p.sd"), 0.4);
+  EXPECT_DOUBLE_EQ(f.at("E_k.mean"), 0.2);
+  EXPECT_EQ(f.count("E_k.skewness"), 0u);
+  EXPECT_EQ(f.size(), 5u);
+  EXPECT_DOUBLE_EQ(diagnose::window_length(whole), 120.0);
+  EXPECT_DOUBLE_EQ(diagnose::window_length(parts[0]), 60.0);
+  // The order is the features' own, as for a whole record.
+  const auto v = diagnose::features(whole);
+  EXPECT_EQ(v.front().name, "E_p.mean");
+  EXPECT_EQ(v.back().name, "E_k.sd");
 }
 
 TEST(DiagnoseReport, Base64) {

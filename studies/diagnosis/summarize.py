@@ -15,11 +15,17 @@ for d in sys.argv[1:]:
     s = b["summary"]
     pct = lambda v: "-" if v is None else "%.0f %%" % (100 * v)
     print("### %s\n" % d)
+    print("lab records %s s, chance of none %s\n" % (b.get("lab_duration_s"), b.get("p_none")))
     print("| cases | top-1 | top-3 | none right | interval holds | right with <= 1 failing after |")
     print("|---|---|---|---|---|---|")
     print("| %d (%d none) | %s | %s | %s | %s | %s |\n" % (
         s["cases"], s["none_cases"], pct(s["top1"]), pct(s["top3"]), pct(s["none_right"]),
         pct(s["interval_holds"]), pct(s["right_diagnoses_with_at_most_1_failing_after"])))
+    if "top1_family" in s:
+        print("By family (look-alikes as one): top-1 %s, top-3 %s. Effect cases beyond their weakest detectable "
+              "strength: %d of %d, top-1 %s, top-3 %s.\n" % (
+                  pct(s["top1_family"]), pct(s["top3_family"]), s.get("detectable_effect_cases", 0),
+                  s["effect_cases"], pct(s.get("top1_detectable")), pct(s.get("top3_detectable"))))
     rows = [c for c in b["cases"] if "error" not in c]
     by = collections.defaultdict(list)
     for c in rows:
@@ -28,7 +34,8 @@ for d in sys.argv[1:]:
     print("|---|---|---|---|")
     for t in sorted(by):
         cs = by[t]
-        said = ", ".join("%s (%d)" % (c["said"], c["truth_rank"]) for c in cs)
+        said = ", ".join("%s (%d%s)" % (c["said"], c["truth_rank"], "" if c.get("detectable", True) else ", below detectable")
+                         for c in cs)
         st = ", ".join("%.4g (%s)" % (c["strength"], "%.4g [%.4g, %.4g]" % (c["fitted"], c["ci95"][0], c["ci95"][1])
                                        if c.get("fitted") is not None else "-")
                        for c in cs if c.get("strength") is not None)
