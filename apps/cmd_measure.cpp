@@ -89,7 +89,8 @@ int measure_main(MeasureArgs& a) {
       const measure::DriveTorque& d = *set.series->drive_torque;
       const measure::Spectrum sp =
           measure::torque_spectrum(d.t, d.torque, set.summary["drive_torque_spectrum"]["f_mill_Hz"].get<double>(),
-                                   set.series->lifters, set.summary["window_s"][0].get<double>(), a.input);
+                                   set.series->lifters, set.summary["window_s"][0].get<double>(), a.input,
+                                   set.summary["window_s"][1].get<double>());
       plots::Curve c{"drive torque", {}, {}, "lines lw 1.5"};
       for (std::size_t k = 1; k < sp.f_over_fmill.size() && sp.f_over_fmill[k] <= 3.0 * std::max(sp.lifters, 2); ++k) {
         c.x.push_back(sp.f_over_fmill[k]);

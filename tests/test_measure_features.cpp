@@ -273,6 +273,14 @@ TEST(DriveTorque, SpectrumOfASeriesFindsItsHarmonics) {
   EXPECT_EQ(s.segments, 15);
   EXPECT_NE(test::error_of([&] { torque_spectrum(t, tau, 1.0, 8, 63.9, "LAB/torque.csv"); }).find("LAB/torque.csv: too little"),
             std::string::npos);
+  // A window's end is kept too (a measure --to, a diagnosis's pieces): the first 32 s
+  // only, from a record whose second half has no lifter tone.
+  for (std::size_t k = 4096; k < tau.size(); ++k) tau[k] = 100 + 3 * std::sin(2 * M_PI * t[k]);
+  const Spectrum h = torque_spectrum(t, tau, 1.0, 8, 0.0, "synthetic", 32.0 - 1e-9);
+  EXPECT_EQ(h.segments, 7);
+  EXPECT_NEAR(h.a_lifters, 1.0, 1e-4);
+  // The whole record: the tone in about half the segments, sqrt(1/2) of its amplitude.
+  EXPECT_NEAR(torque_spectrum(t, tau, 1.0, 8, 0.0, "synthetic").a_lifters, std::sqrt(0.5), 0.05);
 }
 
 // ---- a run against its lab export --------------------------------------------

@@ -178,7 +178,7 @@ MeasureSet load_measure_set(const std::string& spec, const LoadOptions& opt) {
     try {
       set.summary["drive_torque_spectrum"] =
           to_json(torque_spectrum(b.drive_torque->t, b.drive_torque->torque, f_mill, b.lifters, mo.from,
-                                  is_run ? file : (fs::path(file) / "torque.csv").string()));
+                                  is_run ? file : (fs::path(file) / "torque.csv").string(), mo.to));
     } catch (const InputError& e) {
       set.summary["drive_torque_spectrum"] = {{"error", e.what()}};
     }

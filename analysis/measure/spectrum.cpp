@@ -16,13 +16,13 @@ Spectrum torque_spectrum(const std::string& run, double from) {
 }
 
 Spectrum torque_spectrum(const std::vector<double>& t, const std::vector<double>& tau, double f_mill, int lifters,
-                         double from, const std::string& source) {
+                         double from, const std::string& source, double to) {
   Spectrum s;
   s.f_mill = f_mill;
   s.lifters = lifters;
   std::vector<double> x;
   for (std::size_t k = 0; k < t.size(); ++k)
-    if (t[k] >= from) x.push_back(tau[k]);
+    if (t[k] >= from && t[k] <= to) x.push_back(tau[k]);
   if (x.size() < 64 || s.f_mill <= 0) throw InputError(source + ": too little driven time for a torque spectrum");
   const double dt = (t.back() - t.front()) / (t.size() - 1);
   // Welch: Hann-windowed segments of 8 mill revolutions, half overlapping, periodograms

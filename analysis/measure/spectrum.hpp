@@ -18,11 +18,11 @@ struct Spectrum {
 };
 
 // From a drive-torque series (a run's /mill/torque, a lab's torque.csv) at a steady
-// sampling step, for t >= from; f_mill in Hz. Welch (8-revolution Hann segments, half
+// sampling step, for from <= t <= to; f_mill in Hz. Welch (8-revolution Hann segments, half
 // overlap) with FFTW; peaks are the largest bin within +-10 % of each harmonic.
 // `source` names the data in the InputError when there is too little of it.
 Spectrum torque_spectrum(const std::vector<double>& t, const std::vector<double>& torque, double f_mill, int lifters,
-                         double from, const std::string& source);
+                         double from, const std::string& source, double to = 1e300);
 
 // The same from a run file: /time, /mill/torque and the /mill attributes.
 Spectrum torque_spectrum(const std::string& run, double from);
