@@ -80,7 +80,8 @@ int measure_main(MeasureArgs& a) {
     plots::heat_map(a.plots + "/map_E_r.png", "Mean rotational kinetic energy (" + label + ")", "E_r [J]", maps.e_r, R);
     plots::heat_map(a.plots + "/map_E_p.png", "Mean potential energy (" + label + ")", "E_p [J]", maps.e_p, R);
     if (set.summary["kind"] == "run" && !set.summary["charge_motion"].contains("error")) {
-      const measure::ChargeMotion cm = measure::charge_motion(a.input, set.summary["window_s"][0].get<double>());
+      const measure::ChargeMotion cm = measure::charge_motion(a.input, set.summary["window_s"][0].get<double>(), 30,
+                                                               set.summary["window_s"][1].get<double>());
       plots::heat_map(a.plots + "/charge_mean_speed.png", "Charge: time-averaged speed (eye = centre of circulation)",
                       "|<v>| [m/s]", cm.mean_speed, R);
       plots::heat_map(a.plots + "/charge_occupancy.png", "Charge: mean bodies per bin", "bodies", cm.occupancy, R);

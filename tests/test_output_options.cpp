@@ -15,6 +15,7 @@
 #include "io/h5file.hpp"
 #include "io/run_writer.hpp"
 #include "measure/charge_motion.hpp"
+#include "measure/charge_series.hpp"
 #include "render/frame_scene.hpp"
 #include "scene/load_scene.hpp"
 #include "sim/simulation.hpp"
@@ -138,6 +139,11 @@ TEST_F(OutputOptions, ReadersNameWhatAChargeNoneFileLacks) {
   EXPECT_EQ(a.samples, 10);
   EXPECT_EQ(b.samples, 10);
   EXPECT_EQ(measure::charge_motion(file("rate.h5"), 0.0).samples, 3);
+  // A window's end is kept: fewer samples up to an earlier end.
+  const int all = measure::charge_motion(file("full.h5"), 0.0).samples;
+  const int half = measure::charge_motion(file("full.h5"), 0.0, 30, 0.5 * measure::read_charge_series(file("full.h5")).t.back()).samples;
+  EXPECT_GT(half, 0);
+  EXPECT_LT(half, all);
 }
 
 TEST_F(OutputOptions, BadValuesNameTheKey) {

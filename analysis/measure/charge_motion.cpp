@@ -8,11 +8,11 @@
 
 namespace millsim::measure {
 
-ChargeMotion charge_motion(const std::string& run, double from, int bins) {
-  return charge_motion(read_charge_series(run), from, bins);
+ChargeMotion charge_motion(const std::string& run, double from, int bins, double to) {
+  return charge_motion(read_charge_series(run), from, bins, to);
 }
 
-ChargeMotion charge_motion(const ChargeSeries& cs, double from, int bins) {
+ChargeMotion charge_motion(const ChargeSeries& cs, double from, int bins, double to) {
   const std::vector<double>& t = cs.t;
   const std::vector<double>&x = cs.x, &v = cs.v;
   const std::vector<double>&radius = cs.radius, &instrumented = cs.instrumented;
@@ -38,7 +38,7 @@ ChargeMotion charge_motion(const ChargeSeries& cs, double from, int bins) {
   if (charge == 0) throw InputError(cs.source + ": no charge bodies");
   d_body /= charge;
   for (std::size_t k = 0; k < t.size(); ++k) {
-    if (t[k] < from) continue;
+    if (t[k] < from || t[k] > to) continue;
     ++c.samples;
     for (std::size_t i = 0; i < n; ++i) {
       if (instrumented[i] != 0) continue;

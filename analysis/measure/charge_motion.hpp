@@ -25,8 +25,8 @@ struct ChargeMotion {
 // its ends are where the time-averaged occupancy falls below half its peak (lifter-carried balls above the bed stay out).
 // The centre of circulation is the well-occupied bin (above half the median
 // occupancy) whose mean velocity is smallest: the eye the charge turns around.
-ChargeMotion charge_motion(const std::string& run, double from, int bins = 30);
-ChargeMotion charge_motion(const ChargeSeries& c, double from, int bins = 30);
+ChargeMotion charge_motion(const std::string& run, double from, int bins = 30, double to = 1e300);
+ChargeMotion charge_motion(const ChargeSeries& c, double from, int bins = 30, double to = 1e300);
 
 nlohmann::json to_json(const ChargeMotion& c);
 

@@ -187,7 +187,7 @@ MeasureSet load_measure_set(const std::string& spec, const LoadOptions& opt) {
     try {
       // The whole charge: read once, shared by its three sections.
       const ChargeSeries cs = read_charge_series(file);
-      set.summary["charge_motion"] = to_json(charge_motion(cs, mo.from));
+      set.summary["charge_motion"] = to_json(charge_motion(cs, mo.from, 30, mo.to));
       try {
         set.summary["charge_energy"] = to_json(charge_energy(cs, mo.from, mo.to));
       } catch (const InputError& e) {
