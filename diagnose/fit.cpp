@@ -70,6 +70,10 @@ double Response::h(double x) const {
   return p.dot(a_inv * p);
 }
 
+Eigen::VectorXd Response::d(double x) const {
+  return discrepancy.size() ? Eigen::VectorXd(discrepancy * (x * x)) : Eigen::VectorXd::Zero(coef.cols());
+}
+
 Groups library_groups(const std::vector<LibraryRun>& runs, const EffectsFile& fx) {
   Groups g;
   std::map<std::string, int> at;
@@ -244,6 +248,20 @@ Response response(const Groups& g, const Effect& e, const NoiseModel& nm) {
   const Eigen::MatrixXd xtw = X.transpose() * w.asDiagonal();
   r.a_inv = (xtw * X).inverse();
   r.coef = r.a_inv * xtw * Y;
+  // Lack of fit: with G settings and P coefficients, sum_k n_k r_kj^2 / S_jj has G - P
+  // degrees of freedom under a right model; what exceeds that, per seed weight, is the
+  // response's own error (delta^2 / S_jj = (q_j - (G - P)) / sum_k n_k).
+  r.discrepancy = Eigen::VectorXd::Zero(F);
+  if (G > P) {
+    const Eigen::MatrixXd R = Y - X * r.coef;
+    for (int j = 0; j < F; ++j) {
+      const double sjj = nm.cov(j, j);
+      if (!(sjj > 0)) continue;
+      double q = 0;
+      for (int k = 0; k < G; ++k) q += w[k] * R(k, j) * R(k, j) / sjj;
+      r.discrepancy[j] = std::max(0.0, (q - (G - P)) / w.sum()) * sjj;
+    }
+  }
   r.x_min = std::min({0.0, axis(e, e.lo), axis(e, e.hi)});
   r.x_max = std::max({0.0, axis(e, e.lo), axis(e, e.hi)});
   return r;
@@ -310,8 +328,11 @@ Eigen::VectorXd restrict(const Eigen::VectorXd& v, const std::vector<int>& idx) 
 // floor, log det C credits the effect for being surer, not for explaining the gap,
 // and against a long lab record (where the library's noise is the larger part) that
 // beat the penalty: a record without an effect was given one at a tenth of its axis.
-double eval(const Context& c, const Eigen::VectorXd& pred, double h, double* chi2) {
-  return m2ll(c.lab.y - pred, c.nm.calibration * (c.lab.cov + std::max(h, c.h_base) * c.s), chi2);
+// `disc`: the responses' lack of fit (on the lab's measurands), added to the noise.
+double eval(const Context& c, const Eigen::VectorXd& pred, double h, double* chi2, const Eigen::VectorXd* disc = nullptr) {
+  Eigen::MatrixXd cov = c.nm.calibration * (c.lab.cov + std::max(h, c.h_base) * c.s);
+  if (disc) cov.diagonal() += *disc;
+  return m2ll(c.lab.y - pred, cov, chi2);
 }
 
 ModelFit fit_single(const Context& c, const Response& r) {
@@ -322,7 +343,8 @@ ModelFit fit_single(const Context& c, const Response& r) {
   int best = 0;
   for (int i = 0; i < n; ++i) {
     xs[i] = r.x_min + (r.x_max - r.x_min) * i / (n - 1);
-    ll[i] = eval(c, restrict(r.at(xs[i]), c.idx), r.h(xs[i]), nullptr);
+    const Eigen::VectorXd di = restrict(r.d(xs[i]), c.idx);
+    ll[i] = eval(c, restrict(r.at(xs[i]), c.idx), r.h(xs[i]), nullptr, &di);
     if (ll[i] < ll[best]) best = i;
   }
   // 95 % profile interval: where -2 log L is within chi2_1(0.95) = 3.84 of its minimum.
@@ -335,7 +357,8 @@ ModelFit fit_single(const Context& c, const Response& r) {
   f.hi = {strength_at(*r.effect, hi)};
   if (f.lo[0] > f.hi[0]) std::swap(f.lo[0], f.hi[0]);
   f.prediction = restrict(r.at(xs[best]), c.idx);
-  f.m2ll = eval(c, f.prediction, r.h(xs[best]), &f.chi2);
+  const Eigen::VectorXd db = restrict(r.d(xs[best]), c.idx);
+  f.m2ll = eval(c, f.prediction, r.h(xs[best]), &f.chi2, &db);
   return f;
 }
 
@@ -353,7 +376,8 @@ ModelFit fit_pair(const Context& c, const Response& a, const Response& b) {
       const double xa = x_of(a, i), xb = x_of(b, j);
       // Additive: each effect's change from its own null, on the shared base.
       const Eigen::VectorXd pred = c.base + restrict(a.at(xa), c.idx) - a0 + restrict(b.at(xb), c.idx) - b0;
-      ll[i][j] = eval(c, pred, a.h(xa) + b.h(xb), nullptr);
+      const Eigen::VectorXd dij = restrict(a.d(xa) + b.d(xb), c.idx);
+      ll[i][j] = eval(c, pred, a.h(xa) + b.h(xb), nullptr, &dij);
       if (ll[i][j] < best) {
         best = ll[i][j];
         bx = xa;
@@ -376,7 +400,8 @@ ModelFit fit_pair(const Context& c, const Response& a, const Response& b) {
   for (int k = 0; k < 2; ++k)
     if (f.lo[k] > f.hi[k]) std::swap(f.lo[k], f.hi[k]);
   f.prediction = c.base + restrict(a.at(bx), c.idx) - a0 + restrict(b.at(by), c.idx) - b0;
-  f.m2ll = eval(c, f.prediction, a.h(bx) + b.h(by), &f.chi2);
+  const Eigen::VectorXd dab = restrict(a.d(bx) + b.d(by), c.idx);
+  f.m2ll = eval(c, f.prediction, a.h(bx) + b.h(by), &f.chi2, &dab);
   return f;
 }
 
@@ -450,7 +475,9 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
     const Eigen::VectorXd f0 = restrict(r.at(0.0), c.idx);
     auto shift2 = [&](double x) {
       const Eigen::VectorXd dx = restrict(r.at(x), c.idx) - f0;
-      return dx.dot((d.noise.calibration * (lab.cov + std::max(r.h(x), c.h_base) * c.s)).llt().solve(dx));
+      Eigen::MatrixXd cov = d.noise.calibration * (lab.cov + std::max(r.h(x), c.h_base) * c.s);
+      cov.diagonal() += restrict(r.d(x), c.idx);
+      return dx.dot(cov.llt().solve(dx));
     };
     nlohmann::json e = {{"weakest_detectable", nullptr}, {"shift_at_prior_end", std::sqrt(shift2(1.0))}};
     // From the null outwards along the prior: the first strength whose shift beats the penalty.

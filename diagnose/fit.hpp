@@ -41,8 +41,13 @@ struct Response {
   Eigen::MatrixXd coef;       // P x F
   Eigen::MatrixXd a_inv;      // P x P
   double x_min = 0, x_max = 1;
+  // The quadratic's lack of fit beyond the seed noise, per measurand (a variance in
+  // the measurand's units, at the prior's far end; 0 where the fit is as good as the
+  // noise). A record far quieter than one run shows the response's own error.
+  Eigen::VectorXd discrepancy;
   Eigen::VectorXd at(double x) const;
   double h(double x) const;
+  Eigen::VectorXd d(double x) const;  // discrepancy * x^2: nothing at the null
 };
 
 

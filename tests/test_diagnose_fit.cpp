@@ -112,6 +112,32 @@ TEST(DiagnoseFit, NoiseModelRecoversTheSeedSpreadAndIgnoresForeignRuns) {
   EXPECT_LT(nm.calibration, 1.15);
 }
 
+// A response the quadratic cannot follow (a step of 20 seed sd in E_k.sd between the
+// first and second strengths) shows as lack of fit in that measurand only, of the
+// step's order; a linear response shows none beyond its seed noise.
+TEST(DiagnoseFit, AResponseTheQuadraticCannotFollowCarriesItsLackOfFit) {
+  Synthetic s;
+  s.fx.seeds = 4;
+  auto lib = s.library();
+  const double step = 20 * kSd[4];
+  for (auto& r : lib)
+    if (r.origin == "library" && !r.effects.empty() && r.effects[0] == "curved" && r.strengths[0] > 0.5)
+      r.measure["E_k"]["sd"] = r.measure["E_k"]["sd"].get<double>() + step;
+  const diagnose::Groups g = diagnose::library_groups(lib, s.fx);
+  const auto nm = diagnose::noise_model(g, {"E_p.mean", "E_p.sd", "E_p.skewness", "E_k.mean", "E_k.sd", "E_k.skewness"});
+  const auto curved = diagnose::response(g, s.fx.effects[2], nm), linear = diagnose::response(g, s.fx.effects[0], nm);
+  // Four settings (0, 0.2, 0.6, 1) and a quadratic: one degree of freedom. The step's
+  // residuals are a few tenths of it.
+  EXPECT_GT(std::sqrt(curved.discrepancy[4]), 0.1 * step);
+  EXPECT_LT(std::sqrt(curved.discrepancy[4]), step);
+  for (int j = 0; j < F; ++j) {
+    if (j != 4) EXPECT_LT(std::sqrt(curved.discrepancy[j]), 3 * kSd[j]) << j;
+    EXPECT_LT(std::sqrt(linear.discrepancy[j]), 3 * kSd[j]) << j;
+  }
+  EXPECT_DOUBLE_EQ(curved.d(0.0)[4], 0.0);
+  EXPECT_DOUBLE_EQ(curved.d(1.0)[4], curved.discrepancy[4]);
+}
+
 TEST(DiagnoseFit, ASmallLibraryIsCalibratedByItsHeldOutSeeds) {
   // 16 degrees of freedom for 6 measurands: an estimated covariance over-states
   // Mahalanobis lengths by about 15 / 8 = 1.9 unshrunk; the shrinkage (about 0.4 here)
