@@ -27,7 +27,7 @@ struct Row {
   std::string err;       // the first line of stderr, exact unless `prefix`
   std::string absent;    // must not exist afterwards ("" = nothing to check)
   bool prefix = false;
-  int signal = 0;        // sent 1 s after the start, for the exit-path rows
+  int signal = 0;        // sent once the run's temporary output exists, for the exit-path rows
 };
 
 std::string fill(std::string s, const TempDir& d, const std::string& mesh) {
@@ -164,8 +164,19 @@ TEST(BadInput, TableOfRefusals) {
   for (const Row& r : table) {
     const std::string err = d / "err.txt";
     std::string cmd = bin + " " + fill(r.args, d, mesh) + " > /dev/null 2> " + err;
-    if (r.signal)
-      cmd = "(" + cmd + ") & p=$!; sleep 1; kill -" + std::to_string(r.signal) + " $p; wait $p";
+    if (r.signal) {
+      // Sent once the run's temporary output exists (its handlers are installed before
+      // any file is opened), not after a fixed second: on a loaded machine the process
+      // may not have got that far, and the default action would end it.
+      const std::string a = fill(r.args, d, mesh);
+      const auto o = a.find("-o ");
+      std::string ready = "sleep 1";
+      if (o != std::string::npos) {
+        const std::string out = a.substr(o + 3, a.find(' ', o + 3) - (o + 3));
+        ready = "for i in $(seq 1200); do ls " + out + ".tmp-* > /dev/null 2>&1 && break; sleep 0.05; done";
+      }
+      cmd = "(" + cmd + ") & p=$!; " + ready + "; kill -" + std::to_string(r.signal) + " $p; wait $p";
+    }
     // Under sh -c '...', so the rows' own quotes must be double quotes.
     const int rc = sh(cmd);
     const std::string text = read_text(err), first = text.substr(0, text.find('\n'));
