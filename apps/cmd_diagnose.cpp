@@ -102,11 +102,7 @@ int coordinate_blind(const sweep::World& w, const DiagnoseArgs& a) {
   diagnose::EffectsFile fx_lab = fx;
   if (a.lab_duration > 0) {
     std::erase_if(fx_lab.sets, [](const std::string& s) { return s.rfind("simulation.duration=", 0) == 0; });
-    char t[40];
-    std::snprintf(t, sizeof t, "%.9g", a.lab_duration);
-    std::string v = t;
-    if (v.find_first_of(".e") == std::string::npos) v += ".0";  // a float key
-    fx_lab.sets.push_back("simulation.duration=" + v);
+    fx_lab.sets.push_back("simulation.duration=" + diagnose::float_text(a.lab_duration));
   }
   diagnose::Library labs(w, a.scene, fx_lab, {a.out + "/labs", a.workers, false, a.quiet}, &g_stop, sweep::Keep::Run);
   check_budget(lib, a.cases * (1 + a.confirm), a.budget);

@@ -63,7 +63,7 @@ nlohmann::json score_case(const BlindCase& c, const nlohmann::json& rep, const E
   }
   s["truth_rank"] = truth_rank;
   // The family: an effect whose look-alike (same family) is said counts as a family hit.
-  const std::string fam = truth ? (truth->family.empty() ? truth->name : truth->family) : c.truth;
+  const std::string fam = truth ? truth->family_name() : c.truth;
   std::string said_fam = said;
   if (verdict == "effect" && !rep["ranking"].empty()) said_fam = rep["ranking"][0].value("family", said);
   s["top1_family"] = said_fam == fam;

@@ -46,18 +46,24 @@ std::string joined_names(const std::vector<const Effect*>& effects) {
 
 std::string joined_families(const std::vector<const Effect*>& effects) {
   std::vector<std::string> names;
-  for (const Effect* e : effects) names.push_back(e->family.empty() ? e->name : e->family);
+  for (const Effect* e : effects) names.push_back(e->family_name());
   return effects.empty() ? std::string("none") : joined_names(names);
 }
 
-std::string strength_text(const Effect& e, double s) {
+std::string float_text(double v) {
   char b[64];
-  if (e.integer) std::snprintf(b, sizeof b, "%lld", static_cast<long long>(std::llround(s)));
-  else std::snprintf(b, sizeof b, "%.17g", s);
+  std::snprintf(b, sizeof b, "%.17g", v);
   std::string t = b;
   // TOML reads "1" as an integer; a float key needs the decimal point.
-  if (!e.integer && t.find_first_of(".eEn") == std::string::npos) t += ".0";
+  if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
   return t;
+}
+
+std::string strength_text(const Effect& e, double s) {
+  if (!e.integer) return float_text(s);
+  char b[64];
+  std::snprintf(b, sizeof b, "%lld", static_cast<long long>(std::llround(s)));
+  return b;
 }
 
 std::vector<std::string> effect_overrides(const Effect& e, double s) {
@@ -135,14 +141,15 @@ EffectsFile load_effects(const std::string& path) {
   for (std::size_t i = 0; i < effects.size(); ++i) {
     const TableReader& r = effects[i];
     Effect e;
+    // Names and families are spelt in rankings joined by '+', beside "none" and "base".
+    auto word = [](const std::string& w) { return w != "none" && w != "base" && w.find_first_of(" ,+\"") == std::string::npos; };
+    const char* word_rule = "must be a word (not \"none\" or \"base\"; no spaces, commas or '+')";
     e.name = r.string("name");
-    if (e.name.empty() || e.name == "none" || e.name == "base" || e.name.find_first_of(" ,+\"") != std::string::npos)
-      r.fail("name", "must be a word (not \"none\" or \"base\"; no spaces, commas or '+')");
+    if (e.name.empty() || !word(e.name)) r.fail("name", word_rule);
     if (!names.insert(e.name).second) r.fail("name", "\"" + e.name + "\" is named twice");
     e.doc = r.string("doc");
     e.family = r.string("family", "");
-    if (e.family == "none" || e.family == "base" || e.family.find_first_of(" ,+\"") != std::string::npos)
-      r.fail("family", "must be a word (not \"none\" or \"base\"; no spaces, commas or '+')");
+    if (!word(e.family)) r.fail("family", word_rule);
     e.unit = r.string("unit", "");
     e.sets = r.strings("set");
     bool uses = false;

@@ -20,6 +20,7 @@ struct Effect {
   double lo = 0, hi = 0;          // prior range
   bool log = false;               // strengths spaced (and fitted) on a log scale
   bool integer = false;           // strengths rounded to whole numbers
+  const std::string& family_name() const { return family.empty() ? name : family; }
 };
 
 struct EffectsFile {
@@ -41,6 +42,9 @@ std::string joined_names(const std::vector<std::string>& names);
 std::string joined_names(const std::vector<const Effect*>& effects);
 // The effects' families joined by '+' ("none" for the base scene).
 std::string joined_families(const std::vector<const Effect*>& effects);
+
+// A float as TOML text that reads back as a float ("300.0", not "300").
+std::string float_text(double v);
 
 // The strength as the text that replaces {s}: integers without a decimal point.
 std::string strength_text(const Effect& e, double s);
