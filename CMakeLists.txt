@@ -11,6 +11,7 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 include(cmake/sanitizers.cmake)
+include(cmake/pch.cmake)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
@@ -28,6 +29,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 
 file(GLOB_RECURSE MILLSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 add_library(millsim_core OBJECT ${MILLSIM_SOURCES})
+millsim_pch(millsim_core)
 target_include_directories(millsim_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(millsim_core PUBLIC MILLSIM_VERSION="${PROJECT_VERSION}"
                            MILLSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -40,6 +42,7 @@ target_link_libraries(millsim_core PRIVATE ${HDF5_C_LIBRARIES})
 # Analysis (measurands, statistics, comparison) reads runs and lab data; the core never includes it.
 file(GLOB_RECURSE MILLSIM_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/analysis/*.cpp)
 add_library(millsim_analysis OBJECT ${MILLSIM_ANALYSIS_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/empty.cpp)
+millsim_pch(millsim_analysis)
 target_include_directories(millsim_analysis PUBLIC ${CMAKE_SOURCE_DIR}/analysis)
 # FFmpeg is public: the renderer's video writer uses it too (docs/rendering.md, Video).
 target_link_libraries(millsim_analysis PUBLIC millsim_core nlohmann_json::nlohmann_json PkgConfig::FFTW PkgConfig::PNG PkgConfig::FFMPEG PRIVATE PkgConfig::TOMLPP)
@@ -47,6 +50,7 @@ target_link_libraries(millsim_analysis PUBLIC millsim_core nlohmann_json::nlohma
 # Off-screen renderer of runs (OSMesa, docs/rendering.md).
 file(GLOB MILLSIM_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/*.cpp)
 add_library(millsim_render OBJECT ${MILLSIM_RENDER_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/empty.cpp)
+millsim_pch(millsim_render)
 target_include_directories(millsim_render PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(millsim_render PUBLIC millsim_analysis PkgConfig::OSMESA PRIVATE PkgConfig::TOMLPP)
 
@@ -57,6 +61,7 @@ find_package(MPI REQUIRED COMPONENTS C)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 file(GLOB MILLSIM_SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sweep/*.cpp)
 add_library(millsim_sweep OBJECT ${MILLSIM_SWEEP_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/empty.cpp)
+millsim_pch(millsim_sweep)
 target_include_directories(millsim_sweep PUBLIC ${CMAKE_SOURCE_DIR})
 # The C API only: mpi.h would otherwise pull in the deprecated C++ bindings.
 target_compile_definitions(millsim_sweep PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
@@ -66,6 +71,7 @@ target_link_libraries(millsim_sweep PUBLIC millsim_analysis SQLite::SQLite3 MPI:
 # through the sweep engine, the fit and the report.
 file(GLOB MILLSIM_DIAGNOSE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/diagnose/*.cpp)
 add_library(millsim_diagnose OBJECT ${MILLSIM_DIAGNOSE_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/empty.cpp)
+millsim_pch(millsim_diagnose)
 target_compile_definitions(millsim_diagnose PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 target_link_libraries(millsim_diagnose PUBLIC millsim_sweep PRIVATE PkgConfig::TOMLPP)
 
@@ -73,17 +79,20 @@ target_link_libraries(millsim_diagnose PUBLIC millsim_sweep PRIVATE PkgConfig::T
 # the sweep engine, then the curves, transition speeds and figures.
 file(GLOB MILLSIM_CONFIGS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/configs/*.cpp)
 add_library(millsim_configs OBJECT ${MILLSIM_CONFIGS_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/empty.cpp)
+millsim_pch(millsim_configs)
 target_compile_definitions(millsim_configs PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 target_link_libraries(millsim_configs PUBLIC millsim_sweep PRIVATE PkgConfig::TOMLPP)
 
 file(GLOB MILLSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)
 add_executable(millsim ${MILLSIM_APP_SOURCES})
+millsim_pch(millsim)
 target_link_libraries(millsim PRIVATE millsim_configs millsim_diagnose millsim_sweep millsim_render millsim_analysis millsim_core PkgConfig::TOMLPP)
 
 enable_testing()
 find_package(GTest REQUIRED)
 file(GLOB MILLSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(millsim_tests ${MILLSIM_TEST_SOURCES})
+millsim_pch(millsim_tests <gtest/gtest.h>)
 target_include_directories(millsim_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(millsim_tests PRIVATE millsim_configs millsim_diagnose millsim_sweep millsim_render millsim_analysis millsim_core GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES} PkgConfig::TOMLPP)
 target_compile_definitions(millsim_tests PRIVATE MILLSIM_BINARY="$<TARGET_FILE:millsim>")

@@ -3,6 +3,6 @@
 # that the flags reach all of them; CI builds it in build-asan beside the release build.
 option(MILLSIM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(MILLSIM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()

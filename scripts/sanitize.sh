@@ -2,7 +2,7 @@
 # The sanitizer check (docs/reliability.md, Sanitizers): an AddressSanitizer +
 # UndefinedBehaviorSanitizer build in build-asan, then the fast tests, the bad-input
 # table and the fuzz corpora replayed on it. Any ASan/UBSan report or leak fails.
-# Needs what scripts/setup.sh installs. About 15 min on 2 cores.
+# Needs what scripts/setup.sh installs. About 17 min on 2 cores (10 build, 6.5 tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DMILLSIM_SANITIZE=ON >/dev/null

@@ -76,8 +76,9 @@ TEST_P(CreaseHistory, TheNewContactStartsWithoutItsNeighboursSpring) {
   EXPECT_NEAR(xi_a, (loading + 1) * c.vz * dt, 1e-12);
   EXPECT_NEAR(xi_b, c.vz * dt, 1e-12);
   double ft = 0;
-  for (const Contact& k : c.s.contacts) ft += k.f.ft.z();
-  const double dash = c.s.contacts[0].f.ft.z() + kt * xi_a;  // -c_t v_t, the same at both
+  // The facets' normals lie in the x-y plane, so a contact's force along z is its tangential part.
+  for (const auto& l : c.ws.load) ft += l.force.z();
+  const double dash = c.ws.load[0].force.z() + kt * xi_a;  // -c_t v_t, the same at both
   EXPECT_NEAR(ft, -kt * (xi_a + xi_b) + 2 * dash, 1e-9);
   EXPECT_NEAR(-kt * (xi_a + xi_b), -kt * (loading + 2) * c.vz * dt, 1e-9);
 }

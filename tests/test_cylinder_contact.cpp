@@ -27,8 +27,9 @@ TEST(CylinderContact, LyingCylinderActsOnceAtTheMiddleOfItsLineContact) {
   while (s.time < 1.0) {
     step(m, s, ws);
     if (s.contacts.size() != 1) ++multi;
-    for (const Contact& c : s.contacts) {
-      fy += c.f.fn * c.normal.y();
+    for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+      const Contact& c = s.contacts[k];
+      fy += ws.load[k].force.dot(c.normal) * c.normal.y();  // the normal force's part
       offset_max = std::max(offset_max, std::abs(c.point.z() - s.x[0].z()));
     }
     w_max = std::max(w_max, s.w[0].norm());
@@ -59,7 +60,7 @@ TEST(CylinderContact, TwoCylindersSideBySideGiveOneContactAlongTheNormal) {
   EXPECT_NEAR(c.delta, gap, 0.05 * gap);
   EXPECT_NEAR(std::abs(c.normal.x()), 1.0, 1e-6);
   EXPECT_LT(std::abs(c.point.z()), 0.1 * L) << "the middle of the line contact";
-  EXPECT_NEAR(c.f.fn, 1e4 * gap, 0.05 * 1e4 * gap);
+  EXPECT_NEAR(ws.load[0].force.dot(c.normal), 1e4 * gap, 0.05 * 1e4 * gap);
 }
 
 }  // namespace

@@ -21,8 +21,8 @@ TEST(StaticCharge, SettlesStaysStillAndTheShellCarriesItsWeight) {
   while (s.time < 5.0) {
     step(m, s, ws);
     Vec3 f = Vec3::Zero();
-    for (const Contact& c : s.contacts)
-      if (c.b < 0) f += c.f.fn * c.normal + c.f.ft;  // the mill's push on the balls
+    for (std::size_t k = 0; k < s.contacts.size(); ++k)
+      if (s.contacts[k].b < 0) f += ws.load[k].force;  // the mill's push on the balls
     fy_sum += f.y();
     ++samples;
     double ke = 0;

@@ -12,7 +12,7 @@ void merge_contacts(std::vector<RawContact>& raw, double merge_cos, std::vector<
     while (j < raw.size() && raw[j].a == raw[i].a && raw[j].b == raw[i].b) ++j;
     if (j - i == 1) {  // the common case: nothing to merge
       const RawContact& r = raw[i];
-      out.push_back(Contact{r.a, r.b, r.point, r.normal, r.depth, {}});
+      out.push_back(Contact{r.a, r.b, r.point, r.normal, r.depth});
       i = j;
       continue;
     }
@@ -35,7 +35,7 @@ void merge_contacts(std::vector<RawContact>& raw, double merge_cos, std::vector<
         n += w * raw[k].normal;
         dmax = std::max(dmax, raw[k].depth);
       }
-      out.push_back(Contact{raw[i].a, raw[i].b, p / wsum, n.normalized(), dmax, {}});
+      out.push_back(Contact{raw[i].a, raw[i].b, p / wsum, n.normalized(), dmax});
     }
     i = j;
   }

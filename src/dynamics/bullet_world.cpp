@@ -24,6 +24,7 @@ struct TickIo {
   std::vector<btVector3> weight;  // N, mass times gravity, per body
   std::vector<Vec3> principal;    // kg m^2, per body
   std::vector<char> split;        // per body: asymmetric, turned by the splitting
+  std::vector<char> isotropic;    // per body: equal principal moments (a ball)
   bool planar = false;
   int threads = 1;
   // The state as the last tick wrote it: a tick hands Bullet only the bodies whose
@@ -52,6 +53,49 @@ btVector3 planar_torque(const btRigidBody& b, const Vec3& principal, double mz) 
   return R * to_bt(Vec3(iez_p * (mz / ez_p.dot(iez_p))));
 }
 
+// Bullet's x += dt v, q <- exp(dt w) q (predictIntegratedTransform, then the new
+// transform) for the balls; an asymmetric body's attitude follows the free rigid body's
+// flow instead (rigid_rotation.hpp), which keeps energy and |L| where Bullet's implicit
+// gyroscopic step loses them at first order in dt (docs/bullet.md). The new state is
+// copied out to the MillState while the body is in cache.
+void advance(btRigidBody& b, std::size_t i, btScalar dt, TickIo& io) {
+  MillState& s = *io.state;
+  const std::vector<Vec3>& principal = io.principal;
+  if (io.split[i]) {
+    const btTransform& t = b.getCenterOfMassTransform();
+    btQuaternion bq;
+    t.getBasis().getRotation(bq);
+    Quat q = from_bt(bq);
+    Vec3 pi = principal[i].cwiseProduct(from_bt(t.getBasis().transpose() * b.getAngularVelocity()));
+    free_rotation(principal[i], dt, pi, q);
+    const btVector3 x = t.getOrigin() + b.getLinearVelocity() * dt;
+    b.proceedToTransform(btTransform(to_bt(q), x));
+    b.setAngularVelocity(to_bt(Vec3(q * pi.cwiseQuotient(principal[i]))));
+  } else {
+    btTransform next;
+    b.predictIntegratedTransform(dt, next);
+    // A ball's world inertia is the same whatever its attitude: proceedToTransform
+    // would only recompute R I R^T (and its interpolation copies, which nothing reads).
+    if (io.isotropic[i]) b.setWorldTransform(next);
+    else b.proceedToTransform(next);
+  }
+  const btTransform& t = b.getCenterOfMassTransform();
+  s.x[i] = from_bt(t.getOrigin());
+  btQuaternion q;
+  t.getBasis().getRotation(q);
+  s.q[i] = from_bt(q);
+  s.v[i] = from_bt(b.getLinearVelocity());
+  s.w[i] = from_bt(b.getAngularVelocity());
+  if (io.planar && (s.w[i].x() != 0 || s.w[i].y() != 0)) {
+    s.w[i].x() = s.w[i].y() = 0;  // rounding in I_w^-1 T, not motion
+    b.setAngularVelocity(to_bt(s.w[i]));
+  }
+  io.last_x[i] = s.x[i];
+  io.last_v[i] = s.v[i];
+  io.last_q[i] = s.q[i];
+  io.last_w[i] = s.w[i];
+}
+
 // With no constraints and no manifolds, the only job Bullet's discrete world gives
 // its solver is the velocity update from the applied forces. The sequential-impulse
 // solver does it through its solver-body pool (setup, writeback); this one calls
@@ -59,32 +103,37 @@ btVector3 planar_torque(const btRigidBody& b, const Vec3& principal, double mz) 
 //   btRigidBody::applyCentralForce, applyTorque          (the contact layer's loads, the weight)
 //   btRigidBody::computeGyroscopicImpulseImplicit_Body  (gyroscopic = "bullet" only)
 //   btRigidBody::integrateVelocities                    (v += dt F/m, w += dt I_w^-1 M)
-class VelocityUpdate final : public btConstraintSolver {
+// and then, while the 1.3 kB body is in cache, its pose (advance): the world's
+// integrateTransforms stage, which comes next in Bullet's tick with nothing between
+// (no actions, no constraints), would otherwise walk every body a second time.
+class BodyUpdate final : public btConstraintSolver {
  public:
-  const TickIo* io = nullptr;
+  TickIo* io = nullptr;
 
   btScalar solveGroup(btCollisionObject** bodies, int n, btPersistentManifold**, int, btTypedConstraint**, int,
                       const btContactSolverInfo& info, btIDebugDraw*, btDispatcher*) override {
     const btScalar dt = info.m_timeStep;
     // Each body on its own: any split over threads gives the same bytes.
     for_blocks(static_cast<std::size_t>(n), kBodiesPerBlock, io->threads, [&](std::size_t, std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) update(*static_cast<btRigidBody*>(bodies[i]), i, dt);
+      for (std::size_t i = i0; i < i1; ++i) {
+        btRigidBody& b = *static_cast<btRigidBody*>(bodies[i]);
+        update_velocity(b, i, dt);
+        advance(b, i, dt, *io);
+      }
     });
     return 0;
   }
-  void update(btRigidBody& b, std::size_t i, btScalar dt) const {
-    {
-      io->take_changes(b, i);
-      b.clearForces();
-      b.applyCentralForce(to_bt(io->force[i]) + io->weight[i]);
-      b.applyTorque(io->planar ? planar_torque(b, io->principal[i], io->moment[i].z()) : to_bt(io->moment[i]));
-      if (b.getFlags() & BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY) {
-        const btVector3 gyro = b.computeGyroscopicImpulseImplicit_Body(dt);
-        b.integrateVelocities(dt);
-        b.setAngularVelocity(b.getAngularVelocity() + gyro);
-      } else {
-        b.integrateVelocities(dt);
-      }
+  void update_velocity(btRigidBody& b, std::size_t i, btScalar dt) const {
+    io->take_changes(b, i);
+    b.clearForces();
+    b.applyCentralForce(to_bt(io->force[i]) + io->weight[i]);
+    b.applyTorque(io->planar ? planar_torque(b, io->principal[i], io->moment[i].z()) : to_bt(io->moment[i]));
+    if (b.getFlags() & BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY) {
+      const btVector3 gyro = b.computeGyroscopicImpulseImplicit_Body(dt);
+      b.integrateVelocities(dt);
+      b.setAngularVelocity(b.getAngularVelocity() + gyro);
+    } else {
+      b.integrateVelocities(dt);
     }
   }
   void reset() override {}
@@ -93,18 +142,18 @@ class VelocityUpdate final : public btConstraintSolver {
 
 // The world with every stage that would touch contacts switched off: the
 // project's detector owns the pairs (no broadphase, no AABB updates, no
-// manifolds, no islands); the solver only updates velocities (VelocityUpdate).
+// manifolds, no islands); the solver updates each body's velocity and then its
+// pose (BodyUpdate).
 class MillDynamicsWorld final : public btDiscreteDynamicsWorld {
  public:
   using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
   std::vector<btCollisionObject*> dynamic;  // the bodies, in body order
-  TickIo* io = nullptr;
 
   void updateAabbs() override {}
   void computeOverlappingPairs() override {}
   void performDiscreteCollisionDetection() override {}
   void applyGravity() override {}  // the weight is part of each tick's applied force
-  void clearForces() override {}   // VelocityUpdate sets each tick's forces afresh
+  void clearForces() override {}   // BodyUpdate sets each tick's forces afresh
   // Only the mill parts have motion states, and they are read, never written: the
   // stock passes would walk every 1.3 kB body twice a tick to find that out.
   void synchronizeMotionStates() override {}
@@ -123,53 +172,7 @@ class MillDynamicsWorld final : public btDiscreteDynamicsWorld {
     getConstraintSolver()->solveGroup(dynamic.data(), static_cast<int>(dynamic.size()), nullptr, 0, nullptr, 0, info,
                                       nullptr, getDispatcher());
   }
-  // Bullet's x += dt v, q <- exp(dt w) q (predictIntegratedTransform, proceedToTransform)
-  // for the balls; an asymmetric body's attitude follows the free rigid body's flow
-  // instead (rigid_rotation.hpp), which keeps energy and |L| where Bullet's implicit
-  // gyroscopic step loses them at first order in dt (docs/bullet.md). Each body's
-  // new state is copied out to the MillState while it is in cache.
-  void integrateTransforms(btScalar dt) override {
-    MillState& s = *io->state;
-    for_blocks(dynamic.size(), kBodiesPerBlock, io->threads, [&](std::size_t, std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) advance(*static_cast<btRigidBody*>(dynamic[i]), i, dt, s);
-    });
-  }
-  void advance(btRigidBody& b, std::size_t i, btScalar dt, MillState& s) const {
-    const std::vector<Vec3>& principal = io->principal;
-    {
-      if (io->split[i]) {
-        const btTransform& t = b.getCenterOfMassTransform();
-        btQuaternion bq;
-        t.getBasis().getRotation(bq);
-        Quat q = from_bt(bq);
-        Vec3 pi = principal[i].cwiseProduct(from_bt(t.getBasis().transpose() * b.getAngularVelocity()));
-        free_rotation(principal[i], dt, pi, q);
-        const btVector3 x = t.getOrigin() + b.getLinearVelocity() * dt;
-        b.proceedToTransform(btTransform(to_bt(q), x));
-        b.setAngularVelocity(to_bt(Vec3(q * pi.cwiseQuotient(principal[i]))));
-      } else {
-        btTransform next;
-        b.predictIntegratedTransform(dt, next);
-        b.proceedToTransform(next);
-      }
-      const btTransform& t = b.getCenterOfMassTransform();
-      s.x[i] = from_bt(t.getOrigin());
-      btQuaternion q;
-      t.getBasis().getRotation(q);
-      s.q[i] = from_bt(q);
-      s.v[i] = from_bt(b.getLinearVelocity());
-      s.w[i] = from_bt(b.getAngularVelocity());
-      if (io->planar && (s.w[i].x() != 0 || s.w[i].y() != 0)) {
-        s.w[i].x() = s.w[i].y() = 0;  // rounding in I_w^-1 T, not motion
-        b.setAngularVelocity(to_bt(s.w[i]));
-      }
-      TickIo& out = *io;
-      out.last_x[i] = s.x[i];
-      out.last_v[i] = s.v[i];
-      out.last_q[i] = s.q[i];
-      out.last_w[i] = s.w[i];
-    }
-  }
+  void integrateTransforms(btScalar) override {}  // BodyUpdate has posed each body after its velocity
 };
 
 // The drive's pose of the mill at the world's current time; Bullet reads it once a
@@ -223,7 +226,7 @@ struct BulletWorld::Impl {
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
-  VelocityUpdate solver;
+  BodyUpdate solver;
   MillDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   BodyBlock bodies;
@@ -253,7 +256,6 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>(m.dr
   w.world.setGravity(to_bt(m.gravity));
   w.world.setWorldUserInfo(&w);
   w.world.setInternalTickCallback(&Impl::on_pre_tick, &w, true);
-  w.world.io = &w.io;
   w.solver.io = &w.io;
   w.bodies.reserve(m.bodies.size());
   for (std::size_t i = 0; i < m.bodies.size(); ++i) {
@@ -294,6 +296,7 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>(m.dr
     w.world.addRigidBody(body, 0, 0);
     w.world.dynamic.push_back(body);
     w.io.split.push_back(gyroscopic && !bullet_gyro);
+    w.io.isotropic.push_back(b.isotropic());
     w.io.principal.push_back(b.principal);
     w.io.weight.push_back(to_bt(Vec3(b.mass * m.gravity)));
   }

@@ -18,7 +18,7 @@ namespace {
 
 
 void evaluate(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, Workspace::BlockSums& sum) {
-  Contact& c = s.contacts[ci];
+  const Contact& c = s.contacts[ci];
   const Workspace::BodyKin& A = ws.kin[c.a];
   const Vec3 w_mill = Vec3(0, 0, s.mill_omega);
   ContactKinematics k;
@@ -58,11 +58,10 @@ void evaluate(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, W
   // A body pair has one entry at most, under a; distinct contacts take distinct entries.
   const int e = c.b >= 0 ? take_pair_history(s.history[c.a], c.b) : ws.match[ci];
   ContactHistory h = e >= 0 ? s.history[c.a][e].h : ContactHistory{};
-  c.f = ContactForces{};
-  m.law->evaluate(m.pair(A.hot.material, mat_b), k, h, c.f);
-  ws.next_history.entries[ws.slot[ci]] = HistoryEntry{c.b, c.normal, h, c.f.e_t, c.f.e_r, false};
+  ContactForces f;
+  m.law->evaluate(m.pair(A.hot.material, mat_b), k, h, f);
+  ws.next_history.entries[ws.slot[ci]] = HistoryEntry{c.b, c.normal, h, f.e_t, f.e_r, false};
 
-  const ContactForces& f = c.f;
   const Vec3 fn = f.fn * k.n;
   Workspace::ContactLoad& load = ws.load[ci];
   load.force = fn + f.ft;

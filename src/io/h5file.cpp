@@ -102,7 +102,7 @@ struct Where {
   std::string object;
 };
 
-std::string quoted(const std::string& path) { return "'" + path + "'"; }
+std::string in_quotes(const std::string& path) { return "'" + path + "'"; }
 std::string attr_label(const std::string& object_path, const std::string& name) {
   return "attribute '" + name + "' of '" + object_path + "'";
 }
@@ -236,7 +236,7 @@ struct Series::Impl {
 
 void Series::Impl::flush() {
   if (buffer.empty()) return;
-  const Where at(file, quoted(path));
+  const Where at(file, in_quotes(path));
   const hsize_t new_rows = buffer.size() / row_size;
 
   std::vector<hsize_t> extent{rows_in_file + new_rows};
@@ -268,7 +268,7 @@ void Series::Impl::close() {
     dataset.reset();
     throw;
   }
-  Where(file, quoted(path)).check(dataset.close(), "cannot close series");
+  Where(file, in_quotes(path)).check(dataset.close(), "cannot close series");
 }
 
 Series::Series() = default;
@@ -309,7 +309,7 @@ Id H5Writer::Impl::open_groups(const std::vector<std::string>& parts, std::size_
   const Where root(path, "'/'");
   Id current = root.id(H5Gopen2(file.get(), "/", H5P_DEFAULT), H5Gclose, "cannot open root group");
   for (std::size_t i = 0; i < n; ++i) {
-    const Where at(path, quoted(join_path(parts, i + 1)));
+    const Where at(path, in_quotes(join_path(parts, i + 1)));
     const char* name = parts[i].c_str();
     const htri_t exists = H5Lexists(current.get(), name, H5P_DEFAULT);
     if (exists < 0) at.fail("cannot look up object");
@@ -396,7 +396,7 @@ void H5Writer::write(const std::string& path, const std::vector<double>& data,
   if (product(dims) != data.size())
     throw std::invalid_argument("H5Writer::write: '" + path + "' has " + std::to_string(data.size()) +
                                 " values but dims hold " + std::to_string(product(dims)));
-  const Where at(impl_->path, quoted(path));
+  const Where at(impl_->path, in_quotes(path));
   auto [parent, name] = impl_->parent_of(path);
   Id space = make_space(std::vector<hsize_t>(dims.begin(), dims.end()), nullptr, at);
   Id dcpl = untimed_plist(H5P_DATASET_CREATE, at);
@@ -416,7 +416,7 @@ void H5Writer::write_strings(const std::string& path, const std::vector<std::str
     reject_nul(v, "'" + path + "'");
     width = std::max(width, v.size());
   }
-  const Where at(impl_->path, quoted(path));
+  const Where at(impl_->path, in_quotes(path));
   std::vector<char> buffer(values.size() * width, '\0');
   for (std::size_t i = 0; i < values.size(); ++i)
     std::memcpy(buffer.data() + i * width, values[i].data(), values[i].size());
@@ -446,7 +446,7 @@ void H5Writer::write_ints(const std::string& path, const std::vector<std::int64_
       throw std::invalid_argument("H5Writer::write_ints: '" + path + "' value out of int32 range");
     values[i] = static_cast<std::int32_t>(data[i]);
   }
-  const Where at(impl_->path, quoted(path));
+  const Where at(impl_->path, in_quotes(path));
   auto [parent, name] = impl_->parent_of(path);
   Id space = make_space(std::vector<hsize_t>(dims.begin(), dims.end()), nullptr, at);
   Id dcpl = untimed_plist(H5P_DATASET_CREATE, at);
@@ -500,7 +500,7 @@ Series& H5Writer::series(const std::string& path, const std::vector<std::size_t>
   const std::size_t chunk_rows =
       std::clamp<std::size_t>(kMaxChunkBytes / (row_size * sizeof(double)), 1, layout.chunk_rows);
 
-  const Where at(impl_->path, quoted(path));
+  const Where at(impl_->path, in_quotes(path));
   auto [parent, name] = impl_->parent_of(path);
 
   std::vector<hsize_t> dims{0};
@@ -599,7 +599,7 @@ H5Reader& H5Reader::operator=(H5Reader&&) noexcept = default;
 H5Reader::~H5Reader() = default;
 
 bool H5Reader::has(const std::string& path) const {
-  const Where at(impl_->path, quoted(path));
+  const Where at(impl_->path, in_quotes(path));
   const std::vector<std::string> parts = split_path(path);
   // H5Lexists fails rather than answers when an intermediate group is missing.
   for (std::size_t i = 1; i <= parts.size(); ++i) {
@@ -617,7 +617,7 @@ bool H5Reader::has(const std::string& path) const {
 }
 
 std::vector<std::size_t> H5Reader::dims(const std::string& path) const {
-  const Where at(impl_->path, quoted(path));
+  const Where at(impl_->path, in_quotes(path));
   Id dataset = impl_->open_dataset(path, at);
   Id space = at.id(H5Dget_space(dataset.get()), H5Sclose, "cannot get dataspace");
   const int rank = H5Sget_simple_extent_ndims(space.get());
@@ -629,7 +629,7 @@ std::vector<std::size_t> H5Reader::dims(const std::string& path) const {
 }
 
 std::vector<double> H5Reader::read(const std::string& path) const {
-  const Where at(impl_->path, quoted(path));
+  const Where at(impl_->path, in_quotes(path));
   Id dataset = impl_->open_dataset(path, at);
   Id type = at.id(H5Dget_type(dataset.get()), H5Tclose, "cannot get type");
   if (!is_numeric(type.get())) at.fail("not a numeric dataset");
@@ -642,7 +642,7 @@ std::vector<double> H5Reader::read(const std::string& path) const {
 }
 
 H5Reader::NumberType H5Reader::number_type(const std::string& path) const {
-  const Where at(impl_->path, quoted(path));
+  const Where at(impl_->path, in_quotes(path));
   Id dataset = impl_->open_dataset(path, at);
   Id type = at.id(H5Dget_type(dataset.get()), H5Tclose, "cannot get type");
   if (!is_numeric(type.get())) at.fail("not a numeric dataset");
@@ -653,7 +653,7 @@ H5Reader::NumberType H5Reader::number_type(const std::string& path) const {
 }
 
 std::vector<std::string> H5Reader::read_strings(const std::string& path) const {
-  const Where at(impl_->path, quoted(path));
+  const Where at(impl_->path, in_quotes(path));
   Id dataset = impl_->open_dataset(path, at);
   Id type = at.id(H5Dget_type(dataset.get()), H5Tclose, "cannot get type");
   Id space = at.id(H5Dget_space(dataset.get()), H5Sclose, "cannot get dataspace");

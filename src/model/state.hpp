@@ -16,7 +16,8 @@ struct Contact {
   Vec3 point = Vec3::Zero();   // m, world
   Vec3 normal = Vec3::Zero();  // unit, from b to a
   double delta = 0;            // m, overlap
-  ContactForces f;             // written by the force stage
+  // What the law makes of it lives in the force stage's scratch (Workspace::load): a
+  // contact is written by detection and read by every later stage, so it stays 64 bytes.
 };
 
 // Memory of one contact, kept with body a between steps.
