@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "contact/registry.hpp"
 
@@ -123,6 +124,37 @@ TEST(TangentialLaws, SpringCapProjectsTheSpringOnTheNewPlane) {
     EXPECT_NEAR(h.xi.dot(k.n), 0.0, 1e-18) << name;
     EXPECT_NEAR(h.xi.norm(), name == "history" ? 1e-5 : 1e-5 * std::cos(a), 1e-17) << name;
   }
+}
+
+// The Coulomb test's shortcut: wherever it says "within" without the root, the root agrees
+// (sqrt(mag2) <= cap), down to values one rounding step from the cap; and it says so for all
+// but a sliver next to the cap, so the sticking contacts really skip the root.
+TEST(TangentialLaws, TheCoulombShortcutNeverContradictsTheRoot) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> exponent(-12, 6), offset(-1e-12, 1e-12);
+  int skipped = 0, checked = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double cap = std::pow(10.0, exponent(rng));
+    // Right at the boundary: the representable neighbours of cap^2 and of (cap +- ulps)^2.
+    double mag = cap;
+    for (int u = 0, steps = static_cast<int>(rng() % 5); u < steps; ++u)
+      mag = std::nextafter(mag, (rng() & 1) ? 0.0 : 1e300);
+    double mag2 = mag * mag;
+    if (rng() & 1) mag2 = std::nextafter(mag2, (rng() & 1) ? 0.0 : 1e300);
+    if (i % 4 == 0) mag2 = cap * cap * (1 + offset(rng));  // and a little way off
+    ++checked;
+    if (surely_within(mag2, cap)) {
+      ++skipped;
+      ASSERT_FALSE(std::sqrt(mag2) > cap) << "cap " << cap << " mag2 " << mag2;
+    }
+  }
+  EXPECT_GT(skipped, checked / 10);
+  // Away from the boundary every sticking value skips the root, none that slides does.
+  EXPECT_TRUE(surely_within(0.999999999 * 0.999999999, 1.0));
+  EXPECT_FALSE(surely_within(1.0, 1.0));
+  EXPECT_FALSE(surely_within(1.0000001, 1.0));
+  EXPECT_FALSE(surely_within(std::nan(""), 1.0));
+  EXPECT_FALSE(surely_within(0.0, 0.0));
 }
 
 }  // namespace

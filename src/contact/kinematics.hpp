@@ -33,6 +33,12 @@ inline Vec3 into_tangent_plane(const Vec3& v, const Vec3& n) {
   return l2 > 0 ? Vec3(t * (len / l2)) : Vec3::Zero();
 }
 
+// Whether sqrt(mag2) <= cap is certain without the root: below the band, mag2 < cap^2
+// exactly, so the rounded root cannot exceed cap. Most contacts of a charge stick, and
+// for them the Coulomb test then costs no root; inside the band (or for NaN) the caller
+// takes the root and decides as before, so the result is the same to the bit.
+inline bool surely_within(double mag2, double cap) { return mag2 < cap * cap * (1 - 0x1p-50); }
+
 // Per-contact memory, carried from step to step while the bodies touch.
 struct ContactHistory {
   Vec3 xi = Vec3::Zero();  // m, tangential spring elongation (lies in the tangent plane)

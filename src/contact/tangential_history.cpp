@@ -26,8 +26,10 @@ class HistoryTangential final : public TangentialModel {
     const double ct = dashpot(p.zeta_t, k.m_eff, p.kt, k.dt, exact_);
     Vec3 ft = -p.kt * xi - ct * k.vt;
     const double cap = p.mu * std::abs(f.fn);
-    const double mag = ft.norm();
-    f.sliding = mag > cap;
+    const double mag2 = ft.squaredNorm();
+    const bool surely_sticks = surely_within(mag2, cap);
+    const double mag = surely_sticks ? 0.0 : std::sqrt(mag2);
+    f.sliding = !surely_sticks && mag > cap;
     if (f.sliding) {
       ft = mag > 0 ? Vec3(ft * (cap / mag)) : Vec3::Zero();
       xi = p.kt > 0 ? Vec3(-ft / p.kt) : Vec3::Zero();
