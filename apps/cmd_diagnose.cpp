@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "diagnose/blind.hpp"
+#include "diagnose/slow_noise.hpp"
 #include "output_path.hpp"
 
 namespace millsim::apps {
@@ -34,10 +35,13 @@ std::string effects_path(const DiagnoseArgs& a) {
   return p.string();
 }
 
-void check_budget(diagnose::Library& lib, int extra, int budget) {
+void check_budget(diagnose::Library& lib, int extra, int budget, const std::string& lib_dir) {
   if (budget < 0) return;
   int done = 0;
   for (const auto& r : lib.runs()) done += r.origin == "library";
+  // Long base runs already measured have left their pieces file (slow_noise.hpp).
+  for (int k = 0; k < lib.effects().long_seeds; ++k)
+    extra += !std::filesystem::exists(lib_dir + "/long/pieces-" + std::to_string(diagnose::kLongSeed0 + k) + ".json");
   const int need = std::max(0, lib.size() - done) + extra;
   if (need > budget)
     throw InputError("--budget " + std::to_string(budget) + ": the library needs " + std::to_string(lib.size() - done) +
@@ -54,6 +58,14 @@ void build(diagnose::Library& lib, bool quiet) {
                  c.failed, lib.session().catalogue().path().c_str());
 }
 
+// The library's long base runs, when its effects file asks for them (slow_noise.hpp).
+diagnose::SlowNoise long_runs(const sweep::World& w, const DiagnoseArgs& a, diagnose::Library& lib, const std::string& lib_dir) {
+  const double piece = diagnose::library_groups(lib.runs(), lib.effects()).window();
+  diagnose::SlowNoise s = diagnose::build_slow_noise(w, a.scene, lib.effects(), {lib_dir, a.workers, false, a.quiet}, &g_stop, piece);
+  if (g_stop.load()) throw InputError("interrupted while running the long base runs: run the same command again to go on");
+  return s;
+}
+
 diagnose::PipelineOptions pipeline(const DiagnoseArgs& a) {
   diagnose::PipelineOptions o;
   o.confirm_seeds = a.confirm;
@@ -66,9 +78,10 @@ diagnose::PipelineOptions pipeline(const DiagnoseArgs& a) {
 int coordinate(const sweep::World& w, const DiagnoseArgs& a) {
   const std::string lib_dir = a.library.empty() ? a.out + "/library" : a.library;
   diagnose::Library lib(w, a.scene, diagnose::load_effects(effects_path(a)), {lib_dir, a.workers, false, a.quiet}, &g_stop);
-  check_budget(lib, a.confirm, a.budget);
+  check_budget(lib, a.confirm, a.budget, lib_dir);
   build(lib, a.quiet);
-  const nlohmann::json r = diagnose::diagnose_lab(lib, a.lab, a.out, pipeline(a));
+  const diagnose::SlowNoise slow = long_runs(w, a, lib, lib_dir);
+  const nlohmann::json r = diagnose::diagnose_lab(lib, a.lab, a.out, pipeline(a), &slow);
   lib.session().scheduler().release();
   std::printf("millsim diagnose: %s against %s: %s", a.lab.c_str(), a.scene.c_str(), r["verdict"].get<std::string>().c_str());
   if (r["verdict"] != "no gap") std::printf(" (best: %s)", r["best"].get<std::string>().c_str());
@@ -105,15 +118,16 @@ int coordinate_blind(const sweep::World& w, const DiagnoseArgs& a) {
     fx_lab.sets.push_back("simulation.duration=" + diagnose::float_text(a.lab_duration));
   }
   diagnose::Library labs(w, a.scene, fx_lab, {a.out + "/labs", a.workers, false, a.quiet}, &g_stop, sweep::Keep::Run);
-  check_budget(lib, a.cases * (1 + a.confirm), a.budget);
+  check_budget(lib, a.cases * (1 + a.confirm), a.budget, lib_dir);
   build(lib, a.quiet);
+  const diagnose::SlowNoise slow = long_runs(w, a, lib, lib_dir);
   diagnose::BlindOptions o;
   o.cases = a.cases;
   o.seed = a.seed;
   o.p_none = a.p_none;
   o.lab_duration = a.lab_duration;
   o.pipeline = pipeline(a);
-  const nlohmann::json j = diagnose::run_blind(lib, labs, a.out, o);
+  const nlohmann::json j = diagnose::run_blind(lib, labs, a.out, o, &slow);
   lib.session().scheduler().release();
   const auto& s = j["summary"];
   auto pct = [](const nlohmann::json& v) { return v.is_null() ? std::string("-") : std::to_string(static_cast<int>(std::lround(100 * v.get<double>()))) + " %"; };

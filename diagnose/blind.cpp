@@ -97,7 +97,8 @@ nlohmann::json score_case(const BlindCase& c, const nlohmann::json& rep, const E
   return s;
 }
 
-nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, const BlindOptions& o) {
+nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, const BlindOptions& o,
+                         const SlowNoise* slow) {
   fs::create_directories(out + "/cases");
   const std::vector<BlindCase> cases = draw_cases(lib.effects(), o);
   std::map<std::string, const Effect*> by_name;
@@ -136,7 +137,7 @@ nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, co
     }
     PipelineOptions po = o.pipeline;
     po.confirm_seed0 = 3000000 + 100 * static_cast<std::int64_t>(c.index);
-    const nlohmann::json rep = diagnose_lab(lib, lab, dir, po);
+    const nlohmann::json rep = diagnose_lab(lib, lab, dir, po, slow);
     nlohmann::json s = score_case(c, rep, c.truth == "none" ? nullptr : by_name.at(c.truth));
     s["case"] = c.index;
     s["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -209,6 +210,7 @@ nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, co
   nlohmann::json j = {{"summary", summary}, {"cases", rows}, {"confusion", {{"rows_truth", labels}, {"cols_said", cols}, {"counts", m}}},
                       {"library", lib.session().catalogue().path()}, {"seed", o.seed},
                       {"p_none", o.p_none >= 0 ? o.p_none : 1.0 / (lib.effects().effects.size() + 1)},
+                      {"long_base_runs", slow ? slow->runs.size() : 0},
                       {"lab_duration_s", o.lab_duration > 0 ? nlohmann::json(o.lab_duration) : nlohmann::json()}};
   measure::write_json(out + "/blind.json", j);
   {

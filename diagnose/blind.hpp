@@ -31,7 +31,8 @@ std::vector<BlindCase> draw_cases(const EffectsFile& fx, const BlindOptions& o);
 
 // Runs the cases (labs in `labs`, a library that keeps run files) and writes
 // OUT/blind.json, OUT/cases.csv, OUT/confusion.csv and OUT/confusion.png.
-nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, const BlindOptions& o);
+nlohmann::json run_blind(Library& lib, Library& labs, const std::string& out, const BlindOptions& o,
+                         const SlowNoise* slow = nullptr);
 
 // One case's score from its report: {"top1", "top3", "interval_holds", "none_right", ...}.
 // `truth`: the drawn effect (nullptr for none), to place its strength against the

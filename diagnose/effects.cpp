@@ -104,7 +104,11 @@ std::vector<std::int64_t> setting_seeds(const EffectsFile& fx, const std::vector
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a
   for (unsigned char c : key) h = (h ^ c) * 1099511628211ull;
   const std::int64_t first = 1000 + static_cast<std::int64_t>(h % 9890) * 100;
-  for (int k = 0; k < fx.seeds; ++k) out.push_back(first + k);
+  int n = fx.seeds;
+  if (effects.size() == 1)
+    for (const Effect& e : fx.effects)
+      if (e.name == effects[0] && e.seeds > 0) n = e.seeds;
+  for (int k = 0; k < n; ++k) out.push_back(first + k);
   return out;
 }
 
@@ -135,6 +139,14 @@ EffectsFile load_effects(const std::string& path) {
   f.levels = count("levels", 3, 2, 20);
   f.seeds = count("seeds", 2, 1, 100);
   f.base_seeds = count("base_seeds", 8, 2, 1000);
+  // Three long runs are the fewest whose spread says anything about a slow part.
+  f.long_seeds = lib.has("long_seeds") ? count("long_seeds", 0, 3, 1000) : 0;
+  if (f.long_seeds > 0) {
+    f.long_duration = lib.number("long_duration");
+    if (!(f.long_duration > 0) || !std::isfinite(f.long_duration)) lib.fail("long_duration", "must be a positive number of seconds");
+  } else if (lib.has("long_duration")) {
+    lib.fail("long_duration", "needs long_seeds");
+  }
   std::set<std::string> names;
   const auto effects = top.tables("effects");
   if (effects.empty()) top.fail("effects", "the file names no [[effects]]");
@@ -171,6 +183,11 @@ EffectsFile load_effects(const std::string& path) {
     e.log = scale == "log";
     if (e.log && !(e.lo > 0 && e.null_value > 0)) r.fail("scale", "a log scale needs a positive null and prior");
     e.integer = r.has("integer") && r.integer("integer") != 0;
+    if (r.has("seeds")) {
+      const std::int64_t n = r.integer("seeds");
+      if (n < 1 || n > 100) r.fail("seeds", "must be in [1, 100]");
+      e.seeds = static_cast<int>(n);
+    }
     if (e.null_value == e.lo && e.null_value == e.hi) r.fail("prior", "must reach beyond the null");
     // The axis is measured from the null to the prior's farther end: a null in the
     // middle of the prior is allowed (a two-sided error), at the far end it is not.

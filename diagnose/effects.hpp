@@ -20,6 +20,7 @@ struct Effect {
   double lo = 0, hi = 0;          // prior range
   bool log = false;               // strengths spaced (and fitted) on a log scale
   bool integer = false;           // strengths rounded to whole numbers
+  int seeds = 0;                  // seeds per strength; 0 = the library's (a weak effect may want more)
   const std::string& family_name() const { return family.empty() ? name : family; }
 };
 
@@ -30,6 +31,10 @@ struct EffectsFile {
   int levels = 3;                 // strengths per effect across the prior
   int seeds = 2;                  // seeds per strength
   int base_seeds = 8;             // seeds of the base scene (the noise model's backbone)
+  // Base runs as long as the labs, measured in library-length pieces: how much of the
+  // seed noise a longer record does not average away (docs/diagnosis.md, Slow noise).
+  int long_seeds = 0;             // 0 = none: the lab's noise is the library's scaled by 1 / pieces
+  double long_duration = 0;       // their simulation.duration (s)
   std::vector<Effect> effects;
 };
 

@@ -267,7 +267,29 @@ Response response(const Groups& g, const Effect& e, const NoiseModel& nm) {
   return r;
 }
 
-LabData lab_data(const nlohmann::json& m, const std::string& source, const NoiseModel& nm, double library_window) {
+Eigen::VectorXd slow_variance(const SlowNoise& slow, const NoiseModel& nm) {
+  const int F = static_cast<int>(nm.names.size());
+  Eigen::VectorXd b = Eigen::VectorXd::Constant(F, NAN);
+  if (slow.empty()) return b;
+  const double n = slow.pieces;
+  for (int j = 0; j < F; ++j) {
+    std::vector<double> v;
+    for (const auto& r : slow.runs)
+      if (auto it = r.find(nm.names[j]); it != r.end()) v.push_back(it->second);
+    if (v.size() < 3) continue;
+    double mean = 0, ss = 0;
+    for (double x : v) mean += x;
+    mean /= static_cast<double>(v.size());
+    for (double x : v) ss += (x - mean) * (x - mean);
+    const double var_long = ss / static_cast<double>(v.size() - 1);
+    const double s1 = nm.cov(j, j);
+    b[j] = std::clamp((var_long - s1 / n) / (1 - 1 / n), 0.0, s1);
+  }
+  return b;
+}
+
+LabData lab_data(const nlohmann::json& m, const std::string& source, const NoiseModel& nm, double library_window,
+                 const SlowNoise* slow) {
   LabData L;
   L.source = source;
   const auto f = feature_map(m);
@@ -283,6 +305,7 @@ LabData lab_data(const nlohmann::json& m, const std::string& source, const Noise
   for (int a = 0; a < F; ++a) L.y[a] = f.at(L.names[a]);
   const double w = window_length(m);
   L.cov = Eigen::MatrixXd::Zero(F, F);
+  L.slow = Eigen::VectorXd::Zero(F);
   if (std::isfinite(w) && w > 0 && std::isfinite(library_window)) {
     // A record is one realisation of the process: its scatter is the seeds' scatter,
     // smaller in proportion to a longer window (means of correlated series).
@@ -290,6 +313,17 @@ LabData lab_data(const nlohmann::json& m, const std::string& source, const Noise
     for (int a = 0; a < F; ++a)
       for (int b = 0; b < F; ++b) L.cov(a, b) = ratio * nm.cov(idx[a], idx[b]);
     L.noise_from = "the library's seed-to-seed covariance, scaled by the window lengths";
+    // What a longer record does not average away: (S - b) / m + b = S / m + (1 - 1 / m) b.
+    if (slow && !slow->empty() && ratio < 1) {
+      const Eigen::VectorXd b = slow_variance(*slow, nm);
+      L.slow = Eigen::VectorXd::Zero(F);
+      for (int a = 0; a < F; ++a)
+        if (std::isfinite(b[idx[a]])) {
+          L.slow[a] = b[idx[a]];
+          L.cov(a, a) += (1 - ratio) * b[idx[a]];
+        }
+      L.noise_from += ", plus the slow part measured on " + std::to_string(slow->runs.size()) + " long base runs";
+    }
   } else {
     for (int a = 0; a < F; ++a) {
       const std::string& n = L.names[a];
@@ -408,7 +442,7 @@ ModelFit fit_pair(const Context& c, const Response& a, const Response& b) {
 }  // namespace
 
 Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json& lab_measure, const std::string& source,
-                   const DiagnoseOptions& o) {
+                   const DiagnoseOptions& o, const SlowNoise* slow) {
   Diagnosis d;
   // The measurands every library run has.
   std::vector<std::string> names;
@@ -423,7 +457,7 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
     if (std::find(names.begin(), names.end(), f.name) != names.end()) ordered.push_back(f.name);
   d.noise = noise_model(g, ordered);
   const double lib_window = g.window();
-  d.lab = lab_data(lab_measure, source, d.noise, lib_window);
+  d.lab = lab_data(lab_measure, source, d.noise, lib_window, slow);
   const LabData& lab = d.lab;
   d.window_ratio = std::isfinite(window_length(lab_measure)) ? lib_window / window_length(lab_measure) : NAN;
   d.names = lab.names;
@@ -437,6 +471,25 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
   const int n_base = static_cast<int>(g.runs[g.base].size());
   c.base = restrict(group_mean(g, g.base, d.noise.names), c.idx);
   c.h_base = 1.0 / n_base;
+  if (slow && !slow->empty()) {
+    const Eigen::VectorXd b = slow_variance(*slow, d.noise);
+    const Eigen::VectorXd base_all = group_mean(g, g.base, d.noise.names);
+    nlohmann::json per = nlohmann::json::object();
+    for (std::size_t j = 0; j < d.noise.names.size(); ++j) {
+      std::vector<double> v;
+      for (const auto& r : slow->runs)
+        if (auto it = r.find(d.noise.names[j]); it != r.end()) v.push_back(it->second);
+      if (v.size() < 3 || !std::isfinite(b[j])) continue;
+      double mean = 0, ss = 0;
+      for (double x : v) mean += x;
+      mean /= static_cast<double>(v.size());
+      for (double x : v) ss += (x - mean) * (x - mean);
+      const double var_long = ss / static_cast<double>(v.size() - 1), s1 = d.noise.cov(j, j);
+      per[d.noise.names[j]] = {{"slow_fraction", s1 > 0 ? b[j] / s1 : 0.0},
+                               {"long_vs_base_z", (mean - base_all[j]) / std::sqrt(var_long / v.size() + s1 / n_base)}};
+    }
+    d.slow = {{"long_runs", slow->runs.size()}, {"pieces", slow->pieces}, {"measurands", per}};
+  }
 
   for (int a = 0; a < F; ++a) {
     Gap x;
@@ -565,6 +618,8 @@ nlohmann::json to_json(const Diagnosis& d) {
   j["penalty_per_strength"] = d.penalty;
   j["pairs_tried"] = d.pairs_tried;
   j["window_ratio_library_to_lab"] = std::isfinite(d.window_ratio) ? nlohmann::json(d.window_ratio) : nlohmann::json();
+  j["slow_noise"] = d.slow;
+  j["lab_noise_from"] = d.lab.noise_from;
   j["noise"] = {{"dof", d.noise.dof},
                 {"shrinkage", d.noise.shrinkage},
                 {"calibration", d.noise.calibration},

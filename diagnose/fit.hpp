@@ -3,6 +3,7 @@
 // the library's seed-to-seed scatter, a response model per effect and measurand,
 // each effect's strength fitted to the lab's measurands by maximum likelihood, the
 // effects ranked with a penalty per fitted parameter, and the verdict.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -51,12 +52,29 @@ struct Response {
 };
 
 
+// Base runs as long as the labs, each measured in pieces of the library's window:
+// the spread of their piece means over seeds against the library's one-piece spread
+// says how much of the noise a longer record does not average away (a slow mode,
+// such as how the charge presses on the end walls for a whole record).
+struct SlowNoise {
+  int pieces = 0;                                   // pieces per long run
+  std::vector<std::map<std::string, double>> runs;  // each run's piece means
+  bool empty() const { return runs.size() < 3 || pieces < 2; }
+};
+
+// Per measurand of the noise model, the part of one piece's variance that is common
+// to all pieces of a record: b = (var_long - S / n) / (1 - 1 / n), floored at 0,
+// where var_long is the long runs' spread of their n-piece means. A record of m pieces
+// then has variance (S - b) / m + b. NaN where fewer than 3 long runs have it.
+Eigen::VectorXd slow_variance(const SlowNoise& slow, const NoiseModel& nm);
+
 struct LabData {
   std::string source;
   std::vector<std::string> names;  // the measurands it has
   Eigen::VectorXd y;
   Eigen::MatrixXd cov;             // its own sampling noise
   std::string noise_from;          // "library, scaled by window length" | "its own intervals"
+  Eigen::VectorXd slow;            // the slow part b added (zeros without long runs)
 };
 
 struct ModelFit {
@@ -94,6 +112,10 @@ struct Diagnosis {
   // units of that noise (Mahalanobis). A property of the library and the lab's length only.
   nlohmann::json detectability;
   NoiseModel noise;
+  // With long base runs: their count and pieces, and per measurand the slow part's
+  // share of one piece's variance (b / S) and how far the long runs' mean lies from
+  // the base's short runs (z), which a drift after the library's window would show.
+  nlohmann::json slow;
   double window_ratio = 1;
   LabData lab;  // the lab's features and noise as the fit used them
 };
@@ -116,7 +138,7 @@ Response response(const Groups& g, const Effect& e, const NoiseModel& nm);
 // covariance scaled by the window lengths when the lab is a record (a lab folder or
 // a run), else from the lab's own intervals (a published table).
 LabData lab_data(const nlohmann::json& lab_measure, const std::string& source, const NoiseModel& nm,
-                 double library_window);
+                 double library_window, const SlowNoise* slow = nullptr);
 
 Eigen::VectorXd group_mean(const Groups& g, int k, const std::vector<std::string>& names);
 
@@ -128,7 +150,7 @@ struct DiagnoseOptions {
 };
 
 Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json& lab_measure, const std::string& source,
-                   const DiagnoseOptions& o = {});
+                   const DiagnoseOptions& o = {}, const SlowNoise* slow = nullptr);
 
 nlohmann::json to_json(const Diagnosis& d);
 

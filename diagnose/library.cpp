@@ -92,7 +92,8 @@ Library::Library(const sweep::World& w, const std::string& scene, EffectsFile fx
 
 int Library::size() const {
   int n = fx_.base_seeds;
-  for (const Effect& e : fx_.effects) n += static_cast<int>(library_strengths(e, fx_.levels).size()) * fx_.seeds;
+  for (const Effect& e : fx_.effects)
+    n += static_cast<int>(library_strengths(e, fx_.levels).size()) * (e.seeds > 0 ? e.seeds : fx_.seeds);
   return n;
 }
 

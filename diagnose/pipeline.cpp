@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "diagnose/features.hpp"
+#include "diagnose/record.hpp"
 #include "diagnose/report.hpp"
 #include "measure/compare.hpp"
 #include "measure/json_file.hpp"
@@ -77,26 +78,14 @@ nlohmann::json gaps_json(const std::vector<Gap>& g) {
 
 int confirmation_runs(const PipelineOptions& o) { return o.confirm_seeds; }
 
-nlohmann::json diagnose_lab(Library& lib, const std::string& lab_spec, const std::string& out, const PipelineOptions& o) {
-  measure::MeasureSet lab = measure::load_measure_set(lab_spec, measure::LoadOptions{});
+nlohmann::json diagnose_lab(Library& lib, const std::string& lab_spec, const std::string& out, const PipelineOptions& o,
+                            const SlowNoise* slow) {
   const std::vector<LibraryRun> all = lib.runs();
   const Groups g = library_groups(all, lib.effects());
   // A record at least twice the library's runs is measured in pieces as long as they
-  // are, so every estimator means the same on both sides (features.hpp, add_pieces).
-  const double piece = g.window(), w = window_length(lab.summary);
-  if (lab.series && o.pieces && std::isfinite(piece) && piece > 0 && std::isfinite(w) && w >= 2 * piece) {
-    const int n = static_cast<int>(std::floor(w / piece + 1e-9));
-    const double t0 = lab.summary["window_s"][0].get<double>();
-    std::vector<nlohmann::json> parts;
-    for (int k = 0; k < n; ++k) {
-      measure::LoadOptions lo;
-      lo.from = t0 + k * piece;
-      lo.to = t0 + (k + 1) * piece;
-      parts.push_back(measure::load_measure_set(lab_spec, lo).summary);
-    }
-    add_pieces(lab.summary, parts, t0, piece);
-  }
-  const Diagnosis d = diagnose(g, lib.effects(), lab.summary, lab_spec, o.fit);
+  // are, so every estimator means the same on both sides (record.hpp).
+  measure::MeasureSet lab = measure_record(lab_spec, g.window(), o.pieces);
+  const Diagnosis d = diagnose(g, lib.effects(), lab.summary, lab_spec, o.fit, slow);
 
   nlohmann::json rep = to_json(d);
   rep["lab"] = lab_spec;

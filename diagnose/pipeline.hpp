@@ -25,6 +25,8 @@ int confirmation_runs(const PipelineOptions& o);
 
 // Diagnoses `lab` (a lab folder, a run file, a measure JSON or FILE.json#section)
 // and writes OUT/report.json (and OUT/report.html with its PNGs). Returns report.json's content.
-nlohmann::json diagnose_lab(Library& lib, const std::string& lab, const std::string& out, const PipelineOptions& o);
+// `slow`: the long base runs' piece means (slow_noise.hpp), or null.
+nlohmann::json diagnose_lab(Library& lib, const std::string& lab, const std::string& out, const PipelineOptions& o,
+                            const SlowNoise* slow = nullptr);
 
 }  // namespace millsim::diagnose

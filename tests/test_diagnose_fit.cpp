@@ -269,6 +269,61 @@ TEST(DiagnoseFit, ALongerLabRecordIsLessNoisy) {
   EXPECT_NEAR(std::sqrt(t.cov(0, 0)), 0.1 / 1.959964, 1e-9);
 }
 
+TEST(DiagnoseFit, TheSlowPartOfTheNoiseIsMeasuredOnLongRunsAndKeptInALongRecord) {
+  Synthetic s;
+  const auto lib = s.library();
+  const diagnose::Groups g = diagnose::library_groups(lib, s.fx);
+  const std::vector<std::string> names = {"E_p.mean", "E_p.sd", "E_p.skewness", "E_k.mean", "E_k.sd", "E_k.skewness"};
+  const auto nm = diagnose::noise_model(g, names);
+  // Long runs of 4 pieces each: in E_p.mean 60 % of one piece's variance is common to
+  // the whole run (a slow mode), in E_k.sd 30 %; the rest averages away piece by piece.
+  const double share[F] = {0.6, 0, 0, 0, 0.3, 0};
+  const int pieces = 4, runs = 4000;
+  diagnose::SlowNoise slow;
+  slow.pieces = pieces;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n01(0, 1);
+  for (int r = 0; r < runs; ++r) {
+    std::map<std::string, double> m;
+    for (int j = 0; j < F; ++j) {
+      const double s1 = nm.cov(j, j), common = std::sqrt(share[j] * s1) * n01(rng);
+      double sum = 0;
+      for (int k = 0; k < pieces; ++k) sum += kBase[j] + common + std::sqrt((1 - share[j]) * s1) * n01(rng);
+      m[names[j]] = sum / pieces;
+    }
+    slow.runs.push_back(m);
+  }
+  const Eigen::VectorXd b = diagnose::slow_variance(slow, nm);
+  // var_long is known to about sqrt(2 / 4000) = 2 %; b = (var_long - S / 4) * 4 / 3.
+  for (int j = 0; j < F; ++j) EXPECT_NEAR(b[j] / nm.cov(j, j), share[j], 0.05) << names[j];
+  // A record of 4 library windows: S / 4 + (3 / 4) b on the diagonal, S / 4 off it.
+  const auto lab = diagnose::lab_data(as_measure(s.record({0, 0, 0}), 200), "lab", nm, 50, &slow);
+  for (int j = 0; j < F; ++j) {
+    EXPECT_NEAR(lab.cov(j, j), nm.cov(j, j) / 4 + 0.75 * b[j], 1e-12 * nm.cov(j, j));
+    EXPECT_EQ(lab.slow[j], b[j]);
+  }
+  EXPECT_EQ(lab.cov(0, 1), nm.cov(0, 1) / 4);
+  // Fewer than three long runs say nothing: the window scaling alone.
+  slow.runs.resize(2);
+  EXPECT_TRUE(slow.empty());
+  const auto plain = diagnose::lab_data(as_measure(s.record({0, 0, 0}), 200), "lab", nm, 50, &slow);
+  for (int j = 0; j < F; ++j) EXPECT_EQ(plain.cov(j, j), nm.cov(j, j) / 4);
+}
+
+TEST(DiagnoseEffects, AnEffectMayAskForMoreSeedsThanTheLibrary) {
+  Synthetic s;
+  s.fx.effects[1].seeds = 5;
+  EXPECT_EQ(diagnose::setting_seeds(s.fx, {"linear_a"}, {0.6}).size(), 2u);
+  const auto more = diagnose::setting_seeds(s.fx, {"linear_b"}, {0.6});
+  ASSERT_EQ(more.size(), 5u);
+  for (int k = 1; k < 5; ++k) EXPECT_EQ(more[k], more[0] + k);
+  // Its first seeds are the ones it had with the library's two: a raised count adds runs.
+  s.fx.effects[1].seeds = 0;
+  const auto two = diagnose::setting_seeds(s.fx, {"linear_b"}, {0.6});
+  EXPECT_EQ(two[0], more[0]);
+  EXPECT_EQ(two[1], more[1]);
+}
+
 TEST(DiagnoseEffects, EverySettingHasSeedsOfItsOwn) {
   Synthetic s;
   std::set<std::int64_t> seen;

@@ -114,7 +114,12 @@ TEST(DiagnosePipeline, ASaturatingGyroIsFoundAndTheReportRenders) {
   EXPECT_NE(dom.find("<td class=\"l\">gyro_range</td>"), std::string::npos);
   EXPECT_NE(dom.find("data:image/png;base64,"), std::string::npos);
 
-  // Three blind cases against the same library: only their labs and confirmations run.
+  // Three blind cases against the same library: only their labs, three long base
+  // runs (two pieces each) and the confirmations run. The long runs' settings are not
+  // part of what makes the library the same.
+  std::string with_long = kEffects;
+  with_long.insert(with_long.find("base_seeds = 4") + 14, "\nlong_seeds = 3\nlong_duration = 17.0");
+  write(d / "effects.toml", with_long);
   r = run_millsim(d, "diagnose-blind --scene " + kScene + " --effects " + d / "effects.toml --cases 3 --seed 5 --out " +
                          d / "blind --library " + d / "lib -j 2 --confirm-seeds 1 -q --lab-duration 9.5");
   ASSERT_EQ(r.rc, 0) << r.out << r.err;
@@ -127,6 +132,17 @@ TEST(DiagnosePipeline, ASaturatingGyroIsFoundAndTheReportRenders) {
   const double ratio = c0["window_ratio_library_to_lab"].get<double>();
   EXPECT_LT(ratio, 0.95);
   EXPECT_GT(ratio, 0.5);
+  EXPECT_EQ(b["long_base_runs"].get<int>(), 3);
+  EXPECT_EQ(c0["slow_noise"]["long_runs"].get<int>(), 3);
+  EXPECT_EQ(c0["slow_noise"]["pieces"].get<int>(), 2);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_TRUE(std::filesystem::exists(d / "lib/long/pieces-" + std::to_string(4000001 + k) + ".json"));
+  }
+  EXPECT_NE(c0["lab_noise_from"].get<std::string>().find("slow part"), std::string::npos);
+  // The long runs' run files are gone once their pieces are measured.
+  EXPECT_TRUE(!std::filesystem::exists(d / "lib/long/runs") ||
+              std::none_of(std::filesystem::directory_iterator(d / "lib/long/runs"), std::filesystem::directory_iterator(),
+                           [](const auto& e) { return e.path().extension() == ".h5"; }));
   double total = 0;
   for (const auto& row : b["confusion"]["counts"])
     for (const auto& c : row) total += c.get<double>();
