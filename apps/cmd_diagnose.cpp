@@ -22,7 +22,7 @@ struct DiagnoseArgs {
   int budget = -1, workers = -1, confirm = 4, cases = 30;
   double lab_duration = 0, p_none = -1;  // diagnose-blind: the labs' simulation.duration (0 = the library's)
   std::uint64_t seed = 1;
-  bool quiet = false, no_pairs = false, no_html = false, whole = false;
+  bool quiet = false, no_pairs = false, no_html = false, whole = false, short_reference = false;
 };
 
 // The effects file beside the scene when none is named: effects-STEM.toml.
@@ -71,6 +71,7 @@ diagnose::PipelineOptions pipeline(const DiagnoseArgs& a) {
   o.confirm_seeds = a.confirm;
   o.html = !a.no_html;
   o.fit.allow_pairs = !a.no_pairs;
+  o.fit.long_reference = !a.short_reference;
   o.pieces = !a.whole;
   return o;
 }
@@ -152,6 +153,8 @@ void common(CLI::App* cmd, DiagnoseArgs& a) {
   cmd->add_option("--confirm-seeds", a.confirm, "Fresh seeds of the best effect's confirmation (0 = none)");
   cmd->add_flag("--whole-record", a.whole,
                 "Measure a long lab record whole, not in pieces as long as the library's runs (biased: docs/diagnosis.md)");
+  cmd->add_flag("--short-reference", a.short_reference,
+                "Set a lab in pieces against the library's base runs, not the long base runs' mean (for comparison)");
   cmd->add_flag("--no-pairs", a.no_pairs, "Do not try pairs of effects when no single one explains the gap");
   cmd->add_flag("--quiet,-q", a.quiet, "No progress line");
 }

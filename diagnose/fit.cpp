@@ -458,6 +458,29 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
   d.noise = noise_model(g, ordered);
   const double lib_window = g.window();
   d.lab = lab_data(lab_measure, source, d.noise, lib_window, slow);
+  // The long runs' mean is the reference of a record in pieces: every model's level
+  // moves by (long mean - base mean), which is the same as taking it off the lab; its
+  // error (the long runs' spread / their count) joins the lab's noise.
+  Eigen::VectorXd shift = Eigen::VectorXd::Zero(static_cast<int>(d.lab.names.size()));
+  const bool in_pieces = lab_measure.contains("pieces") && lab_measure["pieces"].value("count", 0) >= 2;
+  if (o.long_reference && slow && !slow->empty() && in_pieces) {
+    const Eigen::VectorXd base_all = group_mean(g, g.base, d.noise.names);
+    for (std::size_t a = 0; a < d.lab.names.size(); ++a) {
+      std::vector<double> v;
+      for (const auto& r : slow->runs)
+        if (auto it = r.find(d.lab.names[a]); it != r.end()) v.push_back(it->second);
+      if (v.size() < 3) continue;
+      double mean = 0, ss = 0;
+      for (double x : v) mean += x;
+      mean /= static_cast<double>(v.size());
+      for (double x : v) ss += (x - mean) * (x - mean);
+      const int j = static_cast<int>(std::find(d.noise.names.begin(), d.noise.names.end(), d.lab.names[a]) - d.noise.names.begin());
+      shift[a] = mean - base_all[j];
+      d.lab.y[a] -= shift[a];
+      d.lab.cov(a, a) += ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size());
+    }
+    d.lab.noise_from += "; levels from the long runs' mean";
+  }
   const LabData& lab = d.lab;
   d.window_ratio = std::isfinite(window_length(lab_measure)) ? lib_window / window_length(lab_measure) : NAN;
   d.names = lab.names;
@@ -488,7 +511,10 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
       per[d.noise.names[j]] = {{"slow_fraction", s1 > 0 ? b[j] / s1 : 0.0},
                                {"long_vs_base_z", (mean - base_all[j]) / std::sqrt(var_long / v.size() + s1 / n_base)}};
     }
-    d.slow = {{"long_runs", slow->runs.size()}, {"pieces", slow->pieces}, {"measurands", per}};
+    for (int a = 0; a < F; ++a)
+      if (per.contains(lab.names[a])) per[lab.names[a]]["shift_to_long_reference"] = shift[a];
+    d.slow = {{"long_runs", slow->runs.size()}, {"pieces", slow->pieces}, {"measurands", per},
+              {"long_reference", o.long_reference && in_pieces}};
   }
 
   for (int a = 0; a < F; ++a) {

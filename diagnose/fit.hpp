@@ -147,6 +147,10 @@ struct DiagnoseOptions {
   double p_unexplained = 1e-3;  // residual p below this: the model does not explain the gap
   int pair_candidates = 4;      // best single effects paired when none suffices
   bool allow_pairs = true;
+  // A lab record in pieces is set against the long base runs' mean, not the library's
+  // one-piece base runs' (docs/diagnosis.md, Slow noise): the responses keep their
+  // changes from the library, the level comes from records as long as the lab's.
+  bool long_reference = true;
 };
 
 Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json& lab_measure, const std::string& source,

@@ -7,7 +7,8 @@
 
 namespace millsim::diagnose {
 
-measure::MeasureSet measure_record(const std::string& spec, double piece, bool pieces, const std::string& body) {
+measure::MeasureSet measure_record(const std::string& spec, double piece, bool pieces, const std::string& body,
+                                   std::vector<nlohmann::json>* each) {
   measure::LoadOptions whole;
   whole.body = body;
   measure::MeasureSet m = measure::load_measure_set(spec, whole);
@@ -23,6 +24,7 @@ measure::MeasureSet measure_record(const std::string& spec, double piece, bool p
     parts.push_back(measure::load_measure_set(spec, lo).summary);
   }
   add_pieces(m.summary, parts, t0, piece);
+  if (each) *each = std::move(parts);
   return m;
 }
 

@@ -6,6 +6,7 @@
 // for the library's long base runs, so both sides of the slow-noise estimate mean
 // the same thing.
 #include <string>
+#include <vector>
 
 #include "measure/measure_set.hpp"
 
@@ -13,6 +14,8 @@ namespace millsim::diagnose {
 
 // `piece` is the library's window (s); `pieces` false measures the record whole.
 // `body` names the instrumented body in a run file ("" = the first).
-measure::MeasureSet measure_record(const std::string& spec, double piece, bool pieces, const std::string& body = "");
+// `each`, when given, receives every piece's own measure JSON in order.
+measure::MeasureSet measure_record(const std::string& spec, double piece, bool pieces, const std::string& body = "",
+                                   std::vector<nlohmann::json>* each = nullptr);
 
 }  // namespace millsim::diagnose

@@ -1,5 +1,6 @@
 #include "diagnose/report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -230,7 +231,21 @@ void write_report(const std::string& out, const nlohmann::json& rep, const nlohm
     << ", base scene " << num(gy["base_clip_fraction"], "%.3f") << ". E_r mean: lab " << num(gy["lab_E_r_mean"])
     << " J; model through the gyro " << num(gy["base_E_r_mean_through_gyro"]) << " J, unclipped "
     << num(gy["base_E_r_mean_unclipped"]) << " J.</p>\n";
-  h << "<h2>Where: the gap per measurand</h2><p>Significant (Holm, 5 % family-wise): " << rep["failing_base"] << " of "
+  h << "<h2>Where: the gap per measurand</h2><p>The lab's noise: " << esc(rep.value("lab_noise_from", std::string("?"))) << ".";
+  if (rep.contains("slow_noise") && rep["slow_noise"].contains("measurands")) {
+    // The measurands whose noise a longer record does not average away, the worst first.
+    std::vector<std::pair<double, std::string>> slow;
+    for (const auto& [k, v] : rep["slow_noise"]["measurands"].items())
+      if (v["slow_fraction"].get<double>() >= 0.2) slow.push_back({v["slow_fraction"].get<double>(), k});
+    std::sort(slow.rbegin(), slow.rend());
+    h << " Slow part (a fifth or more of one run's variance, on " << rep["slow_noise"]["long_runs"] << " long runs of "
+      << rep["slow_noise"]["pieces"] << " pieces): ";
+    if (slow.empty()) h << "none";
+    for (std::size_t k = 0; k < slow.size(); ++k)
+      h << (k ? ", " : "") << esc(slow[k].second) << " " << num(slow[k].first, "%.2f");
+    h << ".";
+  }
+  h << "</p><p>Significant (Holm, 5 % family-wise): " << rep["failing_base"] << " of "
     << rep["gaps"].size() << ".</p><table id=\"gaps\"><tr><th class=\"l\">measurand</th><th>lab</th><th>base</th><th>gap</th>"
        "<th>95 % interval</th><th>z</th><th>p</th></tr>\n";
   for (const auto& g : rep["gaps"])

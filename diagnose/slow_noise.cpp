@@ -38,15 +38,20 @@ SlowNoise build_slow_noise(const sweep::World& w, const std::string& scene, cons
       c = nlohmann::json::parse(in);
       if (std::abs(c.at("piece_s").get<double>() - piece) > 1e-9 * piece) {
         if (!fs::exists(f.file))
-          throw InputError(cache + ": piece_s: measured in pieces of " + c["piece_s"].dump() + " s, the library's window is now " +
-                           float_text(piece) + " s, and the run file is gone: delete " + o.dir + " to rebuild the long runs");
+          throw InputError(cache + ": piece_s: measured in pieces of " + c["piece_s"].dump() + " s (the library's window is now " +
+                           float_text(piece) + " s), and the run file is gone: delete " + o.dir +
+                           " to rebuild the long runs");
         c = nlohmann::json();
       }
     }
     if (c.is_null()) {
-      const measure::MeasureSet m = measure_record(f.file, piece, true, fx.body);
+      std::vector<nlohmann::json> each;
+      const measure::MeasureSet m = measure_record(f.file, piece, true, fx.body, &each);
       if (!m.summary.contains("pieces")) continue;  // shorter than two pieces: says nothing about a slow part
-      c = {{"seed", f.seed}, {"piece_s", piece}, {"pieces", m.summary["pieces"]["count"]}, {"features", m.summary["pieces"]["features"]}};
+      nlohmann::json per = nlohmann::json::array();
+      for (const auto& e : each) per.push_back(feature_map(e));
+      c = {{"seed", f.seed}, {"piece_s", piece}, {"pieces", m.summary["pieces"]["count"]},
+           {"features", m.summary["pieces"]["features"]}, {"per_piece", per}};
       measure::write_json(cache, c);
       std::error_code ec;
       for (const char* ext : {".h5", ".xmf"}) fs::remove(fs::path(f.file).replace_extension(ext), ec);

@@ -2,7 +2,8 @@
 // The library's long base runs (docs/diagnosis.md, Slow noise): the base scene at
 // `[library] long_seeds` seeds, `long_duration` long, each measured in pieces of the
 // library's window as a lab record is. They live in LIB/long, a sweep of their own
-// (their run length differs from the library's); each run's piece means are kept in
+// (their run length differs from the library's); each run's piece means, and every
+// piece's own measurands (for looking at a drift across them), are kept in
 // LIB/long/pieces-SEED.json and its run file is then deleted.
 #include <atomic>
 #include <string>

@@ -310,6 +310,41 @@ TEST(DiagnoseFit, TheSlowPartOfTheNoiseIsMeasuredOnLongRunsAndKeptInALongRecord)
   for (int j = 0; j < F; ++j) EXPECT_EQ(plain.cov(j, j), nm.cov(j, j) / 4);
 }
 
+// Records as long as the lab's sit at a level of their own (here E_p.mean 4 seed sd
+// above the library's base runs, as seeds far from the library's may): a lab record in
+// pieces is set against the long runs' mean, so such a record of the base says "no gap",
+// which against the short runs it would not.
+TEST(DiagnoseFit, ALabInPiecesIsSetAgainstTheLongRunsLevel) {
+  Synthetic s;
+  const auto lib = s.library();
+  const diagnose::Groups g = diagnose::library_groups(lib, s.fx);
+  const std::vector<std::string> names = {"E_p.mean", "E_p.sd", "E_p.skewness", "E_k.mean", "E_k.sd", "E_k.skewness"};
+  auto in_pieces = [&](std::vector<double> v) {
+    v[0] += 4 * kSd[0];
+    nlohmann::json m = as_measure(v, 200);
+    nlohmann::json f = nlohmann::json::object();
+    for (int j = 0; j < F; ++j) f[names[j]] = v[j];
+    m["pieces"] = {{"count", 4}, {"length_s", 50.0}, {"from_s", 0.0}, {"features", f}};
+    return m;
+  };
+  diagnose::SlowNoise slow;
+  slow.pieces = 4;
+  for (int r = 0; r < 16; ++r) {
+    const nlohmann::json m = in_pieces(s.record({0, 0, 0}, 0.5));
+    slow.runs.push_back(m["pieces"]["features"].get<std::map<std::string, double>>());
+  }
+  const nlohmann::json lab = in_pieces(s.record({0, 0, 0}, 0.5));
+  const auto d = diagnose::diagnose(g, s.fx, lab, "lab", {}, &slow);
+  EXPECT_EQ(d.verdict, "no gap");
+  EXPECT_LT(std::abs(d.gaps[0].z), 3);
+  EXPECT_NEAR(d.slow["measurands"]["E_p.mean"]["shift_to_long_reference"].get<double>(), 4 * kSd[0], 1.5 * kSd[0]);
+  diagnose::DiagnoseOptions short_ref;
+  short_ref.long_reference = false;
+  const auto ds = diagnose::diagnose(g, s.fx, lab, "lab", short_ref, &slow);
+  EXPECT_TRUE(ds.gaps[0].significant) << ds.gaps[0].z;
+  EXPECT_GT(ds.gaps[0].z, 4);
+}
+
 TEST(DiagnoseEffects, AnEffectMayAskForMoreSeedsThanTheLibrary) {
   Synthetic s;
   s.fx.effects[1].seeds = 5;
