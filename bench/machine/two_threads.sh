@@ -4,4 +4,4 @@ set -euo pipefail
 cd "$(dirname "$0")"
 out="${TMPDIR:-/tmp}/millsim-two-threads"
 g++ -O2 -fopenmp -o "$out" two_threads.cpp
-OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-}" "$out"
+"$out"
