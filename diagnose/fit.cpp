@@ -479,7 +479,7 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
       d.lab.y[a] -= shift[a];
       d.lab.cov(a, a) += ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size());
     }
-    d.lab.noise_from += "; levels from the long runs' mean";
+    d.lab.noise_from += "; the lab set against the long runs' level (its values here moved by the base runs' mean less the long runs')";
   }
   const LabData& lab = d.lab;
   d.window_ratio = std::isfinite(window_length(lab_measure)) ? lib_window / window_length(lab_measure) : NAN;
