@@ -2,7 +2,8 @@
 # The diagnosis's measured cases (docs/diagnosis.md, results): the 2D blind check, the
 # thesis's 2D table (against the CORSim parameters and against the calibrated point),
 # the LIGGGHTS cases on the 3D slice and a small 3D blind check.
-# Outputs under studies/diagnosis/out/ (not kept in git). About 2 h 30 on 2 cores.
+# Outputs under studies/diagnosis/out/ (not kept in git). About 2 h 45 on 2 cores (the 2D blind check alone 1 h:
+# its 324-run library 30 min, 16 long runs 6.5 min, 36 labs 15 min, the diagnoses 8 min).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 M="${MILLSIM:-build/millsim}"
