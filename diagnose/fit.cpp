@@ -267,23 +267,41 @@ Response response(const Groups& g, const Effect& e, const NoiseModel& nm) {
   return r;
 }
 
+namespace {
+
+// One measurand over the long runs' piece means: how many have it, their mean and
+// their sample variance.
+struct Spread {
+  int n = 0;
+  double mean = 0, var = 0;
+};
+Spread long_spread(const SlowNoise& slow, const std::string& name) {
+  std::vector<double> v;
+  for (const auto& r : slow.runs)
+    if (auto it = r.find(name); it != r.end()) v.push_back(it->second);
+  Spread sp;
+  sp.n = static_cast<int>(v.size());
+  if (v.empty()) return sp;
+  for (double x : v) sp.mean += x;
+  sp.mean /= static_cast<double>(v.size());
+  double ss = 0;
+  for (double x : v) ss += (x - sp.mean) * (x - sp.mean);
+  sp.var = v.size() > 1 ? ss / static_cast<double>(v.size() - 1) : NAN;
+  return sp;
+}
+
+}  // namespace
+
 Eigen::VectorXd slow_variance(const SlowNoise& slow, const NoiseModel& nm) {
   const int F = static_cast<int>(nm.names.size());
   Eigen::VectorXd b = Eigen::VectorXd::Constant(F, NAN);
   if (slow.empty()) return b;
   const double n = slow.pieces;
   for (int j = 0; j < F; ++j) {
-    std::vector<double> v;
-    for (const auto& r : slow.runs)
-      if (auto it = r.find(nm.names[j]); it != r.end()) v.push_back(it->second);
-    if (v.size() < 3) continue;
-    double mean = 0, ss = 0;
-    for (double x : v) mean += x;
-    mean /= static_cast<double>(v.size());
-    for (double x : v) ss += (x - mean) * (x - mean);
-    const double var_long = ss / static_cast<double>(v.size() - 1);
+    const Spread sp = long_spread(slow, nm.names[j]);
+    if (sp.n < 3) continue;
     const double s1 = nm.cov(j, j);
-    b[j] = std::clamp((var_long - s1 / n) / (1 - 1 / n), 0.0, s1);
+    b[j] = std::clamp((sp.var - s1 / n) / (1 - 1 / n), 0.0, s1);
   }
   return b;
 }
@@ -466,18 +484,12 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
   if (o.long_reference && slow && !slow->empty() && in_pieces) {
     const Eigen::VectorXd base_all = group_mean(g, g.base, d.noise.names);
     for (std::size_t a = 0; a < d.lab.names.size(); ++a) {
-      std::vector<double> v;
-      for (const auto& r : slow->runs)
-        if (auto it = r.find(d.lab.names[a]); it != r.end()) v.push_back(it->second);
-      if (v.size() < 3) continue;
-      double mean = 0, ss = 0;
-      for (double x : v) mean += x;
-      mean /= static_cast<double>(v.size());
-      for (double x : v) ss += (x - mean) * (x - mean);
+      const Spread sp = long_spread(*slow, d.lab.names[a]);
+      if (sp.n < 3) continue;
       const int j = static_cast<int>(std::find(d.noise.names.begin(), d.noise.names.end(), d.lab.names[a]) - d.noise.names.begin());
-      shift[a] = mean - base_all[j];
+      shift[a] = sp.mean - base_all[j];
       d.lab.y[a] -= shift[a];
-      d.lab.cov(a, a) += ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size());
+      d.lab.cov(a, a) += sp.var / sp.n;
     }
     d.lab.noise_from += "; the lab set against the long runs' level (its values here moved by the base runs' mean less the long runs')";
   }
@@ -499,17 +511,11 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
     const Eigen::VectorXd base_all = group_mean(g, g.base, d.noise.names);
     nlohmann::json per = nlohmann::json::object();
     for (std::size_t j = 0; j < d.noise.names.size(); ++j) {
-      std::vector<double> v;
-      for (const auto& r : slow->runs)
-        if (auto it = r.find(d.noise.names[j]); it != r.end()) v.push_back(it->second);
-      if (v.size() < 3 || !std::isfinite(b[j])) continue;
-      double mean = 0, ss = 0;
-      for (double x : v) mean += x;
-      mean /= static_cast<double>(v.size());
-      for (double x : v) ss += (x - mean) * (x - mean);
-      const double var_long = ss / static_cast<double>(v.size() - 1), s1 = d.noise.cov(j, j);
+      const Spread sp = long_spread(*slow, d.noise.names[j]);
+      if (sp.n < 3 || !std::isfinite(b[j])) continue;
+      const double s1 = d.noise.cov(j, j);
       per[d.noise.names[j]] = {{"slow_fraction", s1 > 0 ? b[j] / s1 : 0.0},
-                               {"long_vs_base_z", (mean - base_all[j]) / std::sqrt(var_long / v.size() + s1 / n_base)}};
+                               {"long_vs_base_z", (sp.mean - base_all[j]) / std::sqrt(sp.var / sp.n + s1 / n_base)}};
     }
     for (int a = 0; a < F; ++a)
       if (per.contains(lab.names[a])) per[lab.names[a]]["shift_to_long_reference"] = shift[a];
