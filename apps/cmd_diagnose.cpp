@@ -41,7 +41,7 @@ void check_budget(diagnose::Library& lib, int extra, int budget, const std::stri
   for (const auto& r : lib.runs()) done += r.origin == "library";
   // Long base runs already measured have left their pieces file (slow_noise.hpp).
   for (int k = 0; k < lib.effects().long_seeds; ++k)
-    extra += !std::filesystem::exists(lib_dir + "/long/pieces-" + std::to_string(diagnose::kLongSeed0 + k) + ".json");
+    extra += !std::filesystem::exists(diagnose::pieces_path(lib_dir, diagnose::kLongSeed0 + k));
   const int need = std::max(0, lib.size() - done) + extra;
   if (need > budget)
     throw InputError("--budget " + std::to_string(budget) + ": the library needs " + std::to_string(lib.size() - done) +
@@ -113,11 +113,7 @@ int coordinate_blind(const sweep::World& w, const DiagnoseArgs& a) {
   // The labs keep their run files: each is exported as a lab folder.
   // A lab record is usually longer than a library run (the lab's noise then shrinks
   // by the window ratio, docs/diagnosis.md): --lab-duration replaces the run length.
-  diagnose::EffectsFile fx_lab = fx;
-  if (a.lab_duration > 0) {
-    std::erase_if(fx_lab.sets, [](const std::string& s) { return s.rfind("simulation.duration=", 0) == 0; });
-    fx_lab.sets.push_back("simulation.duration=" + diagnose::float_text(a.lab_duration));
-  }
+  const diagnose::EffectsFile fx_lab = a.lab_duration > 0 ? diagnose::with_run_length(fx, a.lab_duration) : fx;
   diagnose::Library labs(w, a.scene, fx_lab, {a.out + "/labs", a.workers, false, a.quiet}, &g_stop, sweep::Keep::Run);
   check_budget(lib, a.cases * (1 + a.confirm), a.budget, lib_dir);
   build(lib, a.quiet);

@@ -59,6 +59,12 @@ std::string float_text(double v) {
   return t;
 }
 
+EffectsFile with_run_length(EffectsFile fx, double seconds) {
+  std::erase_if(fx.sets, [](const std::string& s) { return s.rfind("simulation.duration=", 0) == 0; });
+  fx.sets.push_back("simulation.duration=" + float_text(seconds));
+  return fx;
+}
+
 std::string strength_text(const Effect& e, double s) {
   if (!e.integer) return float_text(s);
   char b[64];

@@ -51,6 +51,10 @@ std::string joined_families(const std::vector<const Effect*>& effects);
 // A float as TOML text that reads back as a float ("300.0", not "300").
 std::string float_text(double v);
 
+// The same file with every run `seconds` long (its simulation.duration override
+// replaced): the blind check's labs and the long base runs.
+EffectsFile with_run_length(EffectsFile fx, double seconds);
+
 // The strength as the text that replaces {s}: integers without a decimal point.
 std::string strength_text(const Effect& e, double s);
 std::vector<std::string> effect_overrides(const Effect& e, double s);

@@ -479,10 +479,10 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
   // The long runs' mean is the reference of a record in pieces: every model's level
   // moves by (long mean - base mean), which is the same as taking it off the lab; its
   // error (the long runs' spread / their count) joins the lab's noise.
+  const Eigen::VectorXd base_all = group_mean(g, g.base, d.noise.names);
   Eigen::VectorXd shift = Eigen::VectorXd::Zero(static_cast<int>(d.lab.names.size()));
   const bool in_pieces = lab_measure.contains("pieces") && lab_measure["pieces"].value("count", 0) >= 2;
   if (o.long_reference && slow && !slow->empty() && in_pieces) {
-    const Eigen::VectorXd base_all = group_mean(g, g.base, d.noise.names);
     for (std::size_t a = 0; a < d.lab.names.size(); ++a) {
       const Spread sp = long_spread(*slow, d.lab.names[a]);
       if (sp.n < 3) continue;
@@ -504,11 +504,10 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
   for (int a = 0; a < F; ++a)
     for (int b = 0; b < F; ++b) c.s(a, b) = d.noise.cov(c.idx[a], c.idx[b]);
   const int n_base = static_cast<int>(g.runs[g.base].size());
-  c.base = restrict(group_mean(g, g.base, d.noise.names), c.idx);
+  c.base = restrict(base_all, c.idx);
   c.h_base = 1.0 / n_base;
   if (slow && !slow->empty()) {
     const Eigen::VectorXd b = slow_variance(*slow, d.noise);
-    const Eigen::VectorXd base_all = group_mean(g, g.base, d.noise.names);
     nlohmann::json per = nlohmann::json::object();
     for (std::size_t j = 0; j < d.noise.names.size(); ++j) {
       const Spread sp = long_spread(*slow, d.noise.names[j]);

@@ -15,14 +15,16 @@ namespace millsim::diagnose {
 
 namespace fs = std::filesystem;
 
+std::string pieces_path(const std::string& library_dir, std::int64_t seed) {
+  return library_dir + "/long/pieces-" + std::to_string(seed) + ".json";
+}
+
 SlowNoise build_slow_noise(const sweep::World& w, const std::string& scene, const EffectsFile& fx,
                            const sweep::SessionOptions& library, const std::atomic<bool>* stop, double piece) {
   SlowNoise out;
   if (fx.long_seeds <= 0) return out;
   if (!std::isfinite(piece) || piece <= 0) throw InputError(fx.source + ": library.long_seeds: the library has no run window to cut pieces of");
-  EffectsFile lf = fx;
-  std::erase_if(lf.sets, [](const std::string& s) { return s.rfind("simulation.duration=", 0) == 0; });
-  lf.sets.push_back("simulation.duration=" + float_text(fx.long_duration));
+  const EffectsFile lf = with_run_length(fx, fx.long_duration);
   sweep::SessionOptions o = library;
   o.dir = library.dir + "/long";
   Library lib(w, scene, lf, o, stop, sweep::Keep::Run);
@@ -31,7 +33,7 @@ SlowNoise build_slow_noise(const sweep::World& w, const std::string& scene, cons
   if (!library.quiet) std::fprintf(stderr, "millsim diagnose: %d long base runs of %g s in %s\n", fx.long_seeds, fx.long_duration, o.dir.c_str());
   const auto made = lib.run(Setting{}, seeds, "long");
   for (const auto& f : made) {
-    const std::string cache = o.dir + "/pieces-" + std::to_string(f.seed) + ".json";
+    const std::string cache = pieces_path(library.dir, f.seed);
     nlohmann::json c;
     if (fs::exists(cache)) {
       std::ifstream in(cache);

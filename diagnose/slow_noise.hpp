@@ -18,6 +18,9 @@ namespace millsim::diagnose {
 // blind labs (1000000 + case), confirmations (2000001, 3000000 + 100 case).
 constexpr std::int64_t kLongSeed0 = 4000001;
 
+// Where a long run's piece means are kept once it is measured (its run file is gone).
+std::string pieces_path(const std::string& library_dir, std::int64_t seed);
+
 // Runs what is missing and returns the piece means; empty when the effects file asks
 // for no long runs. `piece` is the library's window (Groups::window()).
 SlowNoise build_slow_noise(const sweep::World& w, const std::string& scene, const EffectsFile& fx,
