@@ -262,8 +262,12 @@ Response response(const Groups& g, const Effect& e, const NoiseModel& nm) {
       r.discrepancy[j] = std::max(0.0, (q - (G - P)) / w.sum()) * sjj;
     }
   }
-  r.x_min = std::min({0.0, axis(e, e.lo), axis(e, e.hi)});
-  r.x_max = std::max({0.0, axis(e, e.lo), axis(e, e.hi)});
+  // The effect as the file defines it: a strength within its prior. Between the null
+  // and the prior's near end the fit would stand for an effect weaker than the file
+  // allows, and there a record without an effect finds its noise's best match (two of
+  // ten such blind records were given one, both below the prior: docs/diagnosis.md).
+  r.x_min = std::min(axis(e, e.lo), axis(e, e.hi));
+  r.x_max = std::max(axis(e, e.lo), axis(e, e.hi));
   return r;
 }
 
@@ -664,13 +668,18 @@ nlohmann::json to_json(const Diagnosis& d) {
   for (const auto& f : d.ranking) {
     nlohmann::json e{{"model", f.label()}, {"family", joined_families(f.effects)}, {"score", f.score}, {"m2ll", f.m2ll}, {"chi2", f.chi2},
                      {"p_residual", f.p_residual}, {"weight", f.weight}};
-    for (std::size_t k = 0; k < f.effects.size(); ++k)
-      e["strengths"].push_back({{"effect", f.effects[k]->name},
+    for (std::size_t k = 0; k < f.effects.size(); ++k) {
+      const Effect& x = *f.effects[k];
+      // A strength at a prior's end may want the prior widened (the fit stops there).
+      const bool edge = std::abs(f.axis[k] - axis(x, x.lo)) < 1e-9 || std::abs(f.axis[k] - axis(x, x.hi)) < 1e-9;
+      e["strengths"].push_back({{"effect", x.name},
                                 {"value", f.strength[k]},
                                 {"ci95", {f.lo[k], f.hi[k]}},
-                                {"null", f.effects[k]->null_value},
-                                {"prior", {f.effects[k]->lo, f.effects[k]->hi}},
-                                {"unit", f.effects[k]->unit}});
+                                {"null", x.null_value},
+                                {"prior", {x.lo, x.hi}},
+                                {"at_prior_edge", edge},
+                                {"unit", x.unit}});
+    }
     j["ranking"].push_back(e);
   }
   j["signatures_sd_per_prior_span"] = d.signatures;

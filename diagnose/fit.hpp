@@ -41,7 +41,7 @@ struct Response {
   std::vector<int> n;         // seeds per setting
   Eigen::MatrixXd coef;       // P x F
   Eigen::MatrixXd a_inv;      // P x P
-  double x_min = 0, x_max = 1;
+  double x_min = 0, x_max = 1;  // the prior on the axis: the strengths the fit may take
   // The quadratic's lack of fit beyond the seed noise, per measurand (a variance in
   // the measurand's units, at the prior's far end; 0 where the fit is as good as the
   // noise). A record far quieter than one run shows the response's own error.

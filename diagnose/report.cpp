@@ -214,7 +214,8 @@ void write_report(const std::string& out, const nlohmann::json& rep, const nlohm
     sentence = "Best explanation: <b>" + esc(r["model"].get<std::string>()) + "</b>";
     for (const auto& s : r["strengths"])
       sentence += ", " + esc(s["effect"].get<std::string>()) + " = " + num(s["value"]) + " (95 % " + num(s["ci95"][0]) +
-                  " to " + num(s["ci95"][1]) + ", null " + num(s["null"]) + ")";
+                  " to " + num(s["ci95"][1]) + ", null " + num(s["null"]) + ")" +
+                  (s.value("at_prior_edge", false) ? ", at its prior's end: the fit stops there" : "");
     sentence += ", weight " + num(r["weight"], "%.2f") + ".";
   } else {
     sentence = "None of these: even the best model (" + esc(rep["best"].get<std::string>()) +
@@ -269,7 +270,8 @@ void write_report(const std::string& out, const nlohmann::json& rep, const nlohm
     if (r.contains("strengths"))
       for (const auto& s : r["strengths"])
         st += esc(s["effect"].get<std::string>()) + " = " + num(s["value"]) + " [" + num(s["ci95"][0]) + ", " +
-              num(s["ci95"][1]) + "] " + esc(s["unit"].get<std::string>()) + "; ";
+              num(s["ci95"][1]) + "] " + esc(s["unit"].get<std::string>()) +
+              (s.value("at_prior_edge", false) ? " (prior's end)" : "") + "; ";
     h << "<tr><td>" << ++rank << "</td><td class=\"l\">" << esc(r["model"].get<std::string>()) << "</td><td class=\"l\">"
       << esc(r.value("family", r["model"].get<std::string>())) << "</td><td>" << num(r["weight"], "%.3f") << "</td><td>" << num(r["score"], "%.2f") << "</td><td>" << num(r["chi2"], "%.1f")
       << "</td><td>" << num(r["p_residual"], "%.2g") << "</td><td class=\"l\">" << st << "</td>";

@@ -239,6 +239,38 @@ TEST(DiagnoseFit, AGapNoEffectCanMakeIsNoneOfThese) {
   EXPECT_LT(d.gaps[5].z, 15);
 }
 
+// An effect is the file's: a strength inside its prior. A record whose shift lies
+// between the null and the prior's near end (linear_a at a tenth of its axis, the
+// prior starting at 0.2) gets no strength there: every fit and interval stays inside
+// its prior, and the one at its end says so (fitted from the null, linear_a took
+// strengths and intervals below 0.2 in most of these records).
+TEST(DiagnoseFit, AStrengthIsFittedInsideItsPriorOnly) {
+  for (int t = 0; t < 40; ++t) {
+    Synthetic s;
+    s.rng.seed(900 + t);
+    const auto lib = s.library();
+    const auto d = diagnose::diagnose(diagnose::library_groups(lib, s.fx), s.fx, as_measure(s.record({0.1, 0, 0}, 0.3), 500),
+                                      "synthetic");
+    for (const auto& f : d.ranking)
+      for (std::size_t k = 0; k < f.effects.size(); ++k) {
+        EXPECT_GE(f.strength[k], f.effects[k]->lo - 1e-12) << f.label();
+        EXPECT_LE(f.strength[k], f.effects[k]->hi + 1e-12) << f.label();
+        EXPECT_GE(f.lo[k], f.effects[k]->lo - 1e-12) << f.label();
+      }
+    if (t == 0) {
+      const nlohmann::json j = diagnose::to_json(d);
+      bool seen = false;
+      for (const auto& r : j["ranking"])
+        if (r["model"] == "linear_a") {
+          seen = true;
+          EXPECT_DOUBLE_EQ(r["strengths"][0]["value"].get<double>(), 0.2);
+          EXPECT_TRUE(r["strengths"][0]["at_prior_edge"].get<bool>());
+        }
+      EXPECT_TRUE(seen);
+    }
+  }
+}
+
 TEST(DiagnoseFit, DetectabilityFollowsTheSignatures) {
   Synthetic s;
   const auto lib = s.library();
