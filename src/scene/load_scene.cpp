@@ -4,126 +4,20 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <sstream>
 
 #include "contact/contact_law.hpp"
 #include "contact/registry.hpp"
 #include "core/error.hpp"
-#include "geometry/mesh_inertia.hpp"
-#include "geometry/mesh_loader.hpp"
 #include "model/compile_model.hpp"
 #include "scene/mill_parts.hpp"
-#include "scene/start_file.hpp"
+#include "scene/read_bodies.hpp"
 #include "scene/table_reader.hpp"
 
 namespace millsim {
 namespace {
-
-struct Materials {
-  std::vector<std::string> names;
-  int index(const std::string& n) {
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i] == n) return static_cast<int>(i);
-    names.push_back(n);
-    return static_cast<int>(names.size()) - 1;
-  }
-};
-
-Shape read_shape(const TableReader& t) {
-  const std::string s = t.string("shape", "sphere");
-  if (s == "sphere") return Shape::Sphere;
-  if (s == "cylinder") return Shape::Cylinder;
-  if (s == "hull") return Shape::Hull;
-  t.fail("shape", "must be \"sphere\", \"cylinder\" or \"hull\" (got \"" + s + "\")");
-}
-
-// shape = "hull": the convex hull of a mesh file's vertices, at uniform density.
-void read_hull(const TableReader& t, const std::filesystem::path& base, const std::string& source, BodyModel& b) {
-  const std::filesystem::path file = t.string("mesh");
-  const std::string full = (file.is_absolute() ? file : base / file).string();
-  const std::string what = source + ": " + t.path("mesh");
-  if (!std::filesystem::is_regular_file(full)) t.fail("mesh", "cannot open " + full);
-  const TriangleMesh mesh = load_mesh(full, t.positive("scale", 1.0), what);
-  const MeshMass mm = mesh_mass(mesh, what);
-  auto points = std::make_shared<std::vector<Vec3>>();
-  double r = 0;
-  for (const Vec3& v : mesh.vertices) {
-    points->push_back(v - mm.centroid);
-    r = std::max(r, points->back().norm());
-  }
-  b.hull = std::move(points);
-  b.hull_mesh = full;
-  b.hull_volume = mm.volume;
-  b.radius = r;
-  b.inertia = mm.inertia * (b.mass / mm.volume);
-}
-
-BodyModel read_body(const TableReader& t, Materials& mats, const std::filesystem::path& base, const std::string& source) {
-  BodyModel b;
-  b.shape = read_shape(t);
-  b.mass = t.positive("mass");
-  if (b.shape == Shape::Hull) {
-    if (t.has("diameter")) t.fail("diameter", "a hull's size is its mesh's (scale it with scale)");
-    read_hull(t, base, source, b);
-  } else {
-    b.radius = 0.5 * t.positive("diameter");
-  }
-  if (b.shape == Shape::Cylinder) b.length = t.positive("length");
-  if (t.has("inertia")) b.inertia = t.mat3("inertia");
-  else if (b.shape != Shape::Hull) b.inertia = solid_inertia(b.shape, b.mass, b.radius, b.length);
-  b.material = mats.index(t.string("material"));
-  return b;
-}
-
-// Sub-tables gyro, accelerometers, temperature, camera switch the instruments on.
-InstrumentSpec read_instruments(const TableReader& t) {
-  InstrumentSpec spec;
-  if (t.has("gyro")) {
-    const TableReader g = t.table("gyro");
-    GyroSpec s;
-    s.rate = g.in_range("rate", 1.0, 1e5, s.rate);
-    s.noise = g.number("noise", 1.0) != 0;
-    s.noise_sd = g.in_range("noise_sd", 0.0, 100.0, s.noise_sd);
-    s.bias = g.vec3("bias", s.bias);
-    s.saturate = g.number("saturate", 1.0) != 0;
-    s.range = g.positive("range", s.range);
-    spec.gyro = s;
-  }
-  if (t.has("accelerometers")) {
-    const TableReader a = t.table("accelerometers");
-    AccelSpec s;
-    s.rate = a.in_range("rate", 1.0, 1e5, s.rate);
-    s.offsets[0] = a.vec3("offset_1", s.offsets[0]);
-    s.offsets[1] = a.vec3("offset_2", s.offsets[1]);
-    s.noise = a.number("noise", 1.0) != 0;
-    s.noise_sd = a.in_range("noise_sd", 0.0, 100.0, s.noise_sd);
-    s.saturate = a.number("saturate", 1.0) != 0;
-    s.range = a.positive("range", s.range);
-    spec.accel = s;
-  }
-  if (t.has("temperature")) {
-    const TableReader h = t.table("temperature");
-    ThermalSpec s;
-    s.rate = h.in_range("rate", 0.01, 1e5, s.rate);
-    s.heat_capacity = h.positive("heat_capacity", s.heat_capacity);
-    s.loss = h.in_range("loss", 0.0, 1e6, s.loss);
-    s.ambient = h.in_range("ambient", 200.0, 400.0, s.ambient);
-    s.share = h.in_range("share", 0.0, 1.0, s.share);
-    spec.thermal = s;
-  }
-  if (t.has("camera")) {
-    const TableReader c = t.table("camera");
-    CameraSpec s;
-    s.rate = c.in_range("rate", 0.1, 1e4, s.rate);
-    s.noise_sd = c.in_range("noise_sd", 0.0, 1.0, s.noise_sd);
-    spec.camera = s;
-  }
-  return spec;
-}
 
 // "read by the rolling models 'constant', 'cdt' only, but contact.rolling = "none"".
 std::string not_read_by(const std::string& selected, const std::string& kind, const std::string& key) {
@@ -151,20 +45,22 @@ void reject_unread_model_keys(const TableReader& contact, const ContactLawNames&
   }
 }
 
-MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::path& base) {
-  MillModel m;
-  Materials mats;
-  TableReader top(&root, "", &ctx);
+// What [simulation] chooses that the model holds only once compiled: the step and
+// the collision backend ("auto" is settled once the bodies are known).
+struct SimulationChoice {
+  StepChoice step;
+  std::string backend;
+};
 
-  const TableReader sim = top.table("simulation");
+SimulationChoice read_simulation(const TableReader& sim, MillModel& m) {
   m.duration = sim.number("duration", 10.0);
   if (m.duration < 0) sim.fail("duration", "must be >= 0");
   m.settle_time = sim.number("settle_time", 1.0);
   if (m.settle_time < 0) sim.fail("settle_time", "must be >= 0");
-  StepChoice step;
-  step.dt = sim.number("dt", 0.0);
-  if (step.dt < 0) sim.fail("dt", "must be >= 0 (0 chooses dt_fraction * t_c)");
-  step.dt_fraction = sim.in_range("dt_fraction", 1e-4, 0.1, 0.02);
+  SimulationChoice c;
+  c.step.dt = sim.number("dt", 0.0);
+  if (c.step.dt < 0) sim.fail("dt", "must be >= 0 (0 chooses dt_fraction * t_c)");
+  c.step.dt_fraction = sim.in_range("dt_fraction", 1e-4, 0.1, 0.02);
   const std::int64_t seed = sim.integer("seed", 1);
   if (seed < 0) sim.fail("seed", "must be >= 0");
   m.seed = static_cast<std::uint64_t>(seed);
@@ -181,11 +77,13 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   m.gyroscopic = gyro == "bullet" ? GyroscopicStep::BulletImplicit : GyroscopicStep::Splitting;
   if (m.planar && m.gravity.z() != 0)
     sim.fail("planar", "needs gravity in the x-y plane (simulation.gravity[2] = 0): z is held fixed");
-  const std::string backend = sim.string("collision", "auto");
-  if (backend != "auto" && backend != "bullet" && backend != "analytic")
+  c.backend = sim.string("collision", "auto");
+  if (c.backend != "auto" && c.backend != "bullet" && c.backend != "analytic")
     sim.fail("collision", "must be \"auto\", \"analytic\" or \"bullet\"");
+  return c;
+}
 
-  const TableReader out = top.table("output");
+void read_output(const TableReader& out, MillModel& m) {
   m.output.rate = out.positive("rate", 100.0);
   m.output.instrumented_rate = out.positive("instrumented_rate", 1000.0);
   const std::string charge_out = out.string("charge", "full");
@@ -206,8 +104,9 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   const std::string precision = out.string("precision", "float64");
   if (precision != "float64" && precision != "float32") out.fail("precision", "must be \"float64\" or \"float32\"");
   m.output.precision = precision == "float32" ? OutputPrecision::Float32 : OutputPrecision::Float64;
+}
 
-  const TableReader mill = top.table("mill");
+void read_mill(const TableReader& mill, MillModel& m, Materials& mats, const std::filesystem::path& base) {
   m.mill_radius = mill.number("radius", 0.0);
   m.mill_length = mill.number("length", 0.0);
   if (m.mill_radius < 0) mill.fail("radius", "must be >= 0");
@@ -222,8 +121,9 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   m.parts = read_mill_parts(mill, MillSize{m.mill_radius, m.mill_length, m.lifters}, base,
                             [&mats](const std::string& name) { return mats.index(name); });
   m.pe_origin = Vec3(0, -m.mill_radius, 0);  // the lowest point of the shell
+}
 
-  const TableReader drive = top.table("drive");
+void read_drive(const TableReader& drive, MillModel& m) {
   const bool has_pct = drive.has("speed_percent_critical"), has_omega = drive.has("omega");
   if (has_pct && has_omega) drive.fail("omega", "give either speed_percent_critical or omega, not both");
   if (has_omega) {
@@ -236,9 +136,10 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   }
   m.drive.ramp_time = drive.number("ramp_time", 1.0);
   if (m.drive.ramp_time < 0) drive.fail("ramp_time", "must be >= 0");
+}
 
-  // The measurement window: what the run's summary and `measure` average over.
-  const TableReader measure = top.table("measure");
+// The measurement window: what the run's summary and `measure` average over.
+void read_measure_window(const TableReader& measure, MillModel& m) {
   if (measure.has("from") && measure.has("after_revolutions"))
     measure.fail("after_revolutions", "give either from or after_revolutions, not both");
   if (measure.has("after_revolutions")) {
@@ -251,8 +152,9 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   } else {
     m.measure_from = measure.in_range("from", 0.0, 1e9, m.drive.ramp_time + 2.0);
   }
+}
 
-  const TableReader contact = top.table("contact");
+ContactLawNames read_contact(const TableReader& contact, SceneContext& ctx, MillModel& m) {
   ContactLawNames names;
   names.normal = contact.string("normal", names.normal);
   names.tangential = contact.string("tangential", names.tangential);
@@ -269,98 +171,12 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
     ctx.fail(msg.substr(0, colon), msg.substr(colon + 2));
   }
   reject_unread_model_keys(contact, names);
+  return names;
+}
+
+// Pair parameters: every pair of materials that can touch must be given.
+void read_pairs(const TableReader& top, MillModel& m, const ContactLawNames& names) {
   const std::vector<std::string> roll_keys = pair_keys<RollingModel>(names.rolling);
-
-  const TableReader charge = top.table("charge");
-  if (charge.has("shape") || charge.has("count") || charge.has("fill_fraction")) {
-    BodyModel b = read_body(charge, mats, base, ctx.source);
-    const bool has_count = charge.has("count"), has_fill = charge.has("fill_fraction");
-    if (has_count == has_fill) charge.fail("count", "give exactly one of count and fill_fraction");
-    int count = 0;
-    if (has_count) {
-      const std::int64_t c = charge.integer("count");
-      if (c < 0) charge.fail("count", "must be >= 0");
-      // Before anything is allocated: a count the mill cannot hold at the densest
-      // packing is a typo, not a run (10 million balls once took 5 GB to find out).
-      if (m.mill_radius > 0 && m.mill_length > 0) {
-        const double vbody = b.volume();
-        const double room = 0.7405 * M_PI * m.mill_radius * m.mill_radius * m.mill_length / vbody;
-        if (static_cast<double>(c) > room)
-          charge.fail("count", std::to_string(c) + " bodies do not fit in the mill (room for at most " +
-                                   std::to_string(static_cast<long long>(room)) + " at the densest packing)");
-      }
-      if (c > 100000000) charge.fail("count", "must be <= 100,000,000");
-      count = static_cast<int>(c);
-    } else {
-      const double J = charge.in_range("fill_fraction", 0.0, 0.6, 0.3);
-      if (!(m.mill_radius > 0 && m.mill_length > 0)) charge.fail("fill_fraction", "needs mill.radius and mill.length");
-      double n = 0;
-      if (m.planar) {
-        // One layer: the fill is of the cross-section's area, packed as disks (hexagonal: 0.907).
-        const double packing = charge.in_range("packing", 0.1, 0.9069, 0.82);
-        n = J * m.mill_radius * m.mill_radius * packing / (b.radius * b.radius);
-      } else {
-        const double packing = charge.in_range("packing", 0.1, 0.74, 0.6);
-        const double vbody = b.volume();
-        n = J * M_PI * m.mill_radius * m.mill_radius * m.mill_length * packing / vbody;
-      }
-      // The limit of charge.count, checked before the int conversion and before anything
-      // is allocated (a diameter 1000 times too small asks for 1e9 times the bodies).
-      if (!(n <= 100000000)) {
-        char msg[160];
-        std::snprintf(msg, sizeof msg, "gives %.3g bodies of this size, more than 100,000,000 (check charge.diameter)", n);
-        charge.fail("fill_fraction", msg);
-      }
-      count = static_cast<int>(std::lround(n));
-    }
-    const std::string placement = charge.string("placement", "lattice");
-    if (placement != "lattice" && placement != "random") charge.fail("placement", "must be \"lattice\" or \"random\"");
-    m.placement.random = placement == "random";
-    m.bodies.assign(count, b);
-    m.charge_count = count;
-    if (charge.has("start_file")) {
-      const std::filesystem::path file = charge.string("start_file");
-      const std::string full = (file.is_absolute() ? file : base / file).string();
-      if (!std::filesystem::is_regular_file(full)) charge.fail("start_file", "cannot open " + full);
-      m.start = read_charge_start(full, m, b, count);
-      if (m.start.csv) m.start.overlap_max = charge.in_range("start_overlap_max", 0.0, 1.0, 0.05);
-      else if (charge.has("start_overlap_max"))
-        charge.fail("start_overlap_max", "applies to CSV start files; a run file's overlaps are its run's contacts");
-    }
-  }
-  for (const TableReader& t : top.tables("instrumented")) {
-    BodyModel b = read_body(t, mats, base, ctx.source);
-    b.name = t.string("name");
-    for (const auto& other : m.bodies)
-      if (other.instrumented && other.name == b.name)
-        t.fail("name", "\"" + b.name + "\" names another [[instrumented]] body already (names must be unique)");
-    b.instrumented = true;
-    if (t.has("position")) {
-      b.start = t.vec3("position");
-      // Placed as lying bodies are (a cylinder along the axis), it must fit inside the mill.
-      const double across = b.radius, along = b.shape == Shape::Cylinder ? 0.5 * b.length : b.radius;
-      const Vec3& x = *b.start;
-      char msg[240];
-      if (m.mill_radius > 0 && std::hypot(x.x(), x.y()) + across > m.mill_radius) {
-        std::snprintf(msg, sizeof msg, "body outside the mill: %.4g m from the axis plus its radius %.4g m > mill.radius %.4g m",
-                      std::hypot(x.x(), x.y()), across, m.mill_radius);
-        t.fail("position", msg);
-      }
-      if (m.mill_length > 0 && (x.z() - along < 0 || x.z() + along > m.mill_length)) {
-        std::snprintf(msg, sizeof msg, "body outside the mill: it spans z = %.4g..%.4g m, mill.length is %.4g m",
-                      x.z() - along, x.z() + along, m.mill_length);
-        t.fail("position", msg);
-      }
-    }
-    m.bodies.push_back(b);
-    InstrumentSpec spec = read_instruments(t);
-    spec.body = m.body_count() - 1;
-    if (spec.gyro || spec.accel || spec.thermal || spec.camera) m.instruments.push_back(spec);
-  }
-  if (m.bodies.empty()) top.fail("charge", "the scene has no bodies (charge.count or [[instrumented]])");
-
-  // Pair parameters: every pair of materials that can touch must be given.
-  m.materials = mats.names;
   const std::size_t nm = m.materials.size();
   m.pairs.assign(nm * nm, PairParams{});
   std::vector<bool> given(nm * nm, false);
@@ -406,16 +222,11 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
       if (per_material[b] > 0 && (a != b || per_material[a] > 1)) require(static_cast<int>(a), static_cast<int>(b));
     for (const auto& part : m.parts) require(static_cast<int>(a), part.material);
   }
+}
 
-  m.backend = backend == "bullet" ? CollisionBackend::Bullet : CollisionBackend::Analytic;
-  // Hulls have no closed-form contact: "auto" hands them to Bullet's narrowphase.
-  for (const BodyModel& b : m.bodies)
-    if (b.shape == Shape::Hull && backend == "auto") m.backend = CollisionBackend::Bullet;
-
-  // Read here (with its defaults written back) so that the run file's resolved
-  // scene says how the run is filmed; the renderer reads it from there.
-  const TableReader cam = top.table("camera");
-  FilmCameraSpec& fc = m.camera;
+// Read here (with its defaults written back) so that the run file's resolved scene
+// says how the run is filmed; the renderer reads it from there.
+void read_camera(const TableReader& cam, FilmCameraSpec& fc) {
   fc.width = cam.int32("width", fc.width);
   fc.height = cam.int32("height", fc.height);
   if (fc.width < 16 || fc.height < 16 || fc.width > 8192 || fc.height > 8192 || fc.width % 2 || fc.height % 2)
@@ -428,10 +239,43 @@ MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::pat
   if (fc.supersample < 1 || fc.supersample > 8) cam.fail("supersample", "must be 1..8");
   fc.shadows = cam.int32("shadows", fc.shadows);
   if (fc.shadows != 0 && fc.shadows != 1) cam.fail("shadows", "must be 0 or 1");
+}
+
+// "auto": the analytic contacts unless a body is a hull, which has no closed form and
+// goes to Bullet's narrowphase.
+CollisionBackend backend_for(const std::string& choice, const std::vector<BodyModel>& bodies) {
+  if (choice == "bullet") return CollisionBackend::Bullet;
+  if (choice == "auto")
+    for (const BodyModel& b : bodies)
+      if (b.shape == Shape::Hull) return CollisionBackend::Bullet;
+  return CollisionBackend::Analytic;
+}
+
+// The scene's tables in the order their checks depend on: the mill before the drive
+// (speed in % of critical needs its radius), the contact law before the pairs (the
+// rolling model says which pair keys exist), the bodies before the pairs (only
+// materials that can touch need one).
+MillModel build(toml::table& root, SceneContext& ctx, const std::filesystem::path& base) {
+  MillModel m;
+  Materials mats;
+  TableReader top(&root, "", &ctx);
+  const SimulationChoice sim = read_simulation(top.table("simulation"), m);
+  read_output(top.table("output"), m);
+  read_mill(top.table("mill"), m, mats, base);
+  read_drive(top.table("drive"), m);
+  read_measure_window(top.table("measure"), m);
+  const ContactLawNames names = read_contact(top.table("contact"), ctx, m);
+  read_charge(top.table("charge"), m, mats, base, ctx.source);
+  read_instrumented(top, m, mats, base, ctx.source);
+  if (m.bodies.empty()) top.fail("charge", "the scene has no bodies (charge.count or [[instrumented]])");
+  m.materials = mats.names;
+  read_pairs(top, m, names);
+  m.backend = backend_for(sim.backend, m.bodies);
+  read_camera(top.table("camera"), m.camera);
 
   reject_unknown_keys(root, ctx);
   try {
-    compile_model(m, step);
+    compile_model(m, sim.step);
   } catch (const InputError& e) {
     const std::string msg = e.what();
     const auto colon = msg.find(':');
