@@ -39,20 +39,29 @@ target_link_libraries(millsim_core PUBLIC PkgConfig::BULLET)
 target_include_directories(millsim_core PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(millsim_core PRIVATE ${HDF5_C_LIBRARIES})
 
+# Images, PNG files (libpng) and FFmpeg video I/O, shared by the renderer and the tracker.
+# libpng and FFmpeg are public: every target that links these objects needs the libraries
+# (and tests/test_tracker.cpp calls libpng itself).
+file(GLOB MILLSIM_MEDIA_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/media/*.cpp)
+add_library(millsim_media OBJECT ${MILLSIM_MEDIA_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/empty.cpp)
+millsim_pch(millsim_media)
+target_include_directories(millsim_media PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(millsim_media PUBLIC millsim_core PkgConfig::PNG PkgConfig::FFMPEG)
+
 # Analysis (measurands, statistics, comparison) reads runs and lab data; the core never includes it.
 file(GLOB_RECURSE MILLSIM_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/analysis/*.cpp)
 add_library(millsim_analysis OBJECT ${MILLSIM_ANALYSIS_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/empty.cpp)
 millsim_pch(millsim_analysis)
 target_include_directories(millsim_analysis PUBLIC ${CMAKE_SOURCE_DIR}/analysis)
-# FFmpeg is public: the renderer's video writer uses it too (docs/rendering.md, Video).
-target_link_libraries(millsim_analysis PUBLIC millsim_core nlohmann_json::nlohmann_json PkgConfig::FFTW PkgConfig::PNG PkgConfig::FFMPEG PRIVATE PkgConfig::TOMLPP)
+# The tracker's frames are media images (media/frame_source.hpp).
+target_link_libraries(millsim_analysis PUBLIC millsim_core millsim_media nlohmann_json::nlohmann_json PkgConfig::FFTW PRIVATE PkgConfig::TOMLPP)
 
 # Off-screen renderer of runs (OSMesa, docs/rendering.md).
 file(GLOB MILLSIM_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/*.cpp)
 add_library(millsim_render OBJECT ${MILLSIM_RENDER_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/empty.cpp)
 millsim_pch(millsim_render)
 target_include_directories(millsim_render PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(millsim_render PUBLIC millsim_analysis PkgConfig::OSMESA PRIVATE PkgConfig::TOMLPP)
+target_link_libraries(millsim_render PUBLIC millsim_analysis millsim_media PkgConfig::OSMESA PRIVATE PkgConfig::TOMLPP)
 
 # Sweeps and calibration (docs/sweep-format.md): an SQLite catalogue, local worker processes or
 # MPI ranks, surrogate search with NLopt. Reads measure JSON through the analysis library.
@@ -86,7 +95,7 @@ target_link_libraries(millsim_configs PUBLIC millsim_sweep PRIVATE PkgConfig::TO
 file(GLOB MILLSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)
 add_executable(millsim ${MILLSIM_APP_SOURCES})
 millsim_pch(millsim)
-target_link_libraries(millsim PRIVATE millsim_configs millsim_diagnose millsim_sweep millsim_render millsim_analysis millsim_core PkgConfig::TOMLPP)
+target_link_libraries(millsim PRIVATE millsim_configs millsim_diagnose millsim_sweep millsim_render millsim_analysis millsim_media millsim_core PkgConfig::TOMLPP)
 
 enable_testing()
 find_package(GTest REQUIRED)
@@ -94,7 +103,7 @@ file(GLOB MILLSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp
 add_executable(millsim_tests ${MILLSIM_TEST_SOURCES})
 millsim_pch(millsim_tests <gtest/gtest.h>)
 target_include_directories(millsim_tests PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(millsim_tests PRIVATE millsim_configs millsim_diagnose millsim_sweep millsim_render millsim_analysis millsim_core GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES} PkgConfig::TOMLPP)
+target_link_libraries(millsim_tests PRIVATE millsim_configs millsim_diagnose millsim_sweep millsim_render millsim_analysis millsim_media millsim_core GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES} PkgConfig::TOMLPP)
 target_compile_definitions(millsim_tests PRIVATE MILLSIM_BINARY="$<TARGET_FILE:millsim>")
 add_dependencies(millsim_tests millsim)
 include(GoogleTest)

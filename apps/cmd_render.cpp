@@ -15,12 +15,12 @@
 
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "media/png_io.hpp"
+#include "media/video_writer.hpp"
 #include "output_path.hpp"
 #include "progress.hpp"
 #include "render/atomic_file.hpp"
 #include "render/camera_rig.hpp"
-#include "render/video_writer.hpp"
-#include "tracker/png_io.hpp"
 
 namespace fs = std::filesystem;
 

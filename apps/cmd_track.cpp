@@ -9,8 +9,8 @@
 #include "commands.hpp"
 #include "output_path.hpp"
 #include "core/error.hpp"
+#include "media/open_frame_source.hpp"
 #include "tracker/colour_tracker.hpp"
-#include "tracker/open_frame_source.hpp"
 #include "tracker/rim_calibration.hpp"
 #include "tracker/track_writer.hpp"
 

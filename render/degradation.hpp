@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-#include "tracker/image.hpp"
+#include "media/image.hpp"
 
 namespace millsim::render {
 

@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "frame_scene.hpp"
-#include "tracker/image.hpp"
+#include "media/image.hpp"
 
 namespace millsim::render {
 

@@ -9,10 +9,10 @@
 #include <unistd.h>
 
 #include "core/error.hpp"
-#include "tracker/png_io.hpp"
+#include "media/png_io.hpp"
+#include "media/video_source.hpp"
+#include "media/video_writer.hpp"
 #include "tracker/rim_calibration.hpp"
-#include "tracker/video_source.hpp"
-#include "video_writer.hpp"
 
 namespace fs = std::filesystem;
 

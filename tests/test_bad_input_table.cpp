@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "media/image.hpp"
+#include "media/png_io.hpp"
 #include "test_io.hpp"
-#include "tracker/image.hpp"
-#include "tracker/png_io.hpp"
 
 namespace fs = std::filesystem;
 

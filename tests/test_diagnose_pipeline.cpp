@@ -11,8 +11,8 @@
 
 #include "diagnose/blind.hpp"
 #include "diagnose/effects.hpp"
+#include "media/png_io.hpp"
 #include "test_io.hpp"
-#include "tracker/png_io.hpp"
 
 namespace millsim::test {
 namespace {

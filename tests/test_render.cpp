@@ -10,11 +10,11 @@
 #include <memory>
 
 #include "core/error.hpp"
+#include "media/png_io.hpp"
 #include "render/frame_scene.hpp"
 #include "render/ground_truth.hpp"
 #include "render/osmesa_renderer.hpp"
 #include "tracker/colour_tracker.hpp"
-#include "tracker/png_io.hpp"
 #include "tracker/rim_calibration.hpp"
 
 using namespace millsim;

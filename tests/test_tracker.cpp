@@ -17,9 +17,9 @@
 
 #include "core/error.hpp"
 #include "lab/csv_table.hpp"
+#include "media/frame_source.hpp"
+#include "media/png_io.hpp"
 #include "tracker/colour_tracker.hpp"
-#include "tracker/frame_source.hpp"
-#include "tracker/png_io.hpp"
 #include "tracker/track_writer.hpp"
 
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-// Video output (render/video_writer) and input (tracker/video_source) through
+// Video output (media/video_writer) and input (media/video_source) through
 // FFmpeg: a synthetic marker written to MP4/MKV/AVI and read back must keep its
 // frame count, times and centroid; the writer is deterministic and leaves no
 // partial file; bad files are one-line errors naming the file.
@@ -16,10 +16,10 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "render/video_writer.hpp"
+#include "media/open_frame_source.hpp"
+#include "media/video_source.hpp"
+#include "media/video_writer.hpp"
 #include "tracker/colour_tracker.hpp"
-#include "tracker/open_frame_source.hpp"
-#include "tracker/video_source.hpp"
 
 namespace fs = std::filesystem;
 using namespace millsim;

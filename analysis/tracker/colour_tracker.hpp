@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "tracker/frame_source.hpp"
-#include "tracker/image.hpp"
+#include "media/frame_source.hpp"
+#include "media/image.hpp"
 
 namespace millsim::tracker {
 

@@ -7,7 +7,7 @@
 // rim's plane. docs/tracker.md, "Calibration from the rim".
 #include <array>
 
-#include "tracker/image.hpp"
+#include "media/image.hpp"
 
 namespace millsim::tracker {
 

@@ -1,4 +1,4 @@
-#include "render/video_writer.hpp"
+#include "media/video_writer.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
-#include "tracker/libav.hpp"
+#include "media/libav.hpp"
 
 extern "C" {
 #include <libavutil/cpu.h>

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "tracker/image.hpp"
+#include "media/image.hpp"
 
 namespace millsim::tracker {
 

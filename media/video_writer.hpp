@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "tracker/image.hpp"
+#include "media/image.hpp"
 
 namespace millsim::render {
 

@@ -1,11 +1,11 @@
-#include "tracker/frame_source.hpp"
+#include "media/frame_source.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include "core/error.hpp"
-#include "tracker/png_io.hpp"
+#include "media/png_io.hpp"
 
 namespace fs = std::filesystem;
 

@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "tracker/frame_source.hpp"
+#include "media/frame_source.hpp"
 
 namespace millsim::tracker {
 

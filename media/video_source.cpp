@@ -1,11 +1,11 @@
-#include "tracker/video_source.hpp"
+#include "media/video_source.hpp"
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 
 #include "core/error.hpp"
-#include "tracker/libav.hpp"
+#include "media/libav.hpp"
 
 extern "C" {
 #include <libavutil/pixdesc.h>

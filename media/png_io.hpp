@@ -4,7 +4,7 @@
 // composited, since a camera frame's alpha carries no meaning.
 #include <string>
 
-#include "tracker/image.hpp"
+#include "media/image.hpp"
 
 namespace millsim::tracker {
 

@@ -1,4 +1,4 @@
-#include "tracker/png_io.hpp"
+#include "media/png_io.hpp"
 
 #include <png.h>
 

@@ -1,9 +1,9 @@
-#include "tracker/open_frame_source.hpp"
+#include "media/open_frame_source.hpp"
 
 #include <filesystem>
 
 #include "core/error.hpp"
-#include "tracker/video_source.hpp"
+#include "media/video_source.hpp"
 
 namespace millsim::tracker {
 
