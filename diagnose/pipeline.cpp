@@ -103,7 +103,12 @@ nlohmann::json diagnose_lab(Library& lib, const std::string& lab_spec, const std
   std::vector<nlohmann::json> base;
   for (const auto& r : all)
     if (r.origin == "library" && r.effects.empty() && r.seed >= 1 && r.seed <= lib.effects().base_seeds) base.push_back(r.measure);
-  rep["library"] = {{"runs", all.size()}, {"base_runs", base.size()}, {"dir", lib.session().catalogue().path()}};
+  // The runs the responses and the noise model are fitted to; the catalogue also holds
+  // confirmations and blind labs, which never enter them.
+  std::size_t in_model = 0;
+  for (const auto& grp : g.runs) in_model += grp.size();
+  rep["library"] = {{"runs", in_model}, {"base_runs", base.size()}, {"catalogue_runs", all.size()},
+                    {"dir", lib.session().catalogue().path()}};
 
   // The instrument's range: how much of the spin it hides, on both sides.
   rep["gyro"] = {{"lab_clip_fraction", lab.summary.contains("gyro_clip") ? lab.summary["gyro_clip"]["fraction_any_axis"] : nlohmann::json()},

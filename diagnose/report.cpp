@@ -205,7 +205,8 @@ void write_report(const std::string& out, const nlohmann::json& rep, const nlohm
   h << "<h1>millsim diagnosis</h1>\n<p>Lab: <code>" << esc(rep["lab"].get<std::string>()) << "</code><br>Base scene: <code>"
     << esc(rep["scene"].get<std::string>()) << "</code><br>Effects: <code>" << esc(rep["effects_file"].get<std::string>())
     << "</code><br>Library: " << rep["library"]["runs"] << " runs (" << rep["library"]["base_runs"]
-    << " of the base scene)</p>\n";
+    << " of the base scene; its catalogue holds " << rep["library"].value("catalogue_runs", 0)
+    << " with the confirmations and labs)</p>\n";
   const std::string verdict = rep["verdict"].get<std::string>();
   std::string sentence;
   if (verdict == "no gap") sentence = "No significant gap: the base scene explains the lab within its noise.";

@@ -132,6 +132,9 @@ TEST(DiagnosePipeline, ASaturatingGyroIsFoundAndTheReportRenders) {
   const double ratio = c0["window_ratio_library_to_lab"].get<double>();
   EXPECT_LT(ratio, 0.95);
   EXPECT_GT(ratio, 0.5);
+  // The first diagnosis's confirmations sit in the library's catalogue, not in its model.
+  EXPECT_EQ(c0["library"]["runs"].get<int>(), 20);
+  EXPECT_GE(c0["library"]["catalogue_runs"].get<int>(), 22);
   EXPECT_EQ(b["long_base_runs"].get<int>(), 3);
   EXPECT_EQ(c0["slow_noise"]["long_runs"].get<int>(), 3);
   EXPECT_EQ(c0["slow_noise"]["pieces"].get<int>(), 2);
