@@ -47,3 +47,27 @@ for d in sys.argv[1:]:
     if w:
         print("\nWall time per diagnosis (fit, report, confirmation runs): median %.0f s, max %.0f s\n" %
               (sorted(w)[len(w) // 2], max(w)))
+    # Which effects look alike: the cosine between two effects' signatures (each
+    # measurand's change across the prior, in seed sd), from the first case's report.
+    # Near +-1 the gap vector cannot tell them apart by direction, only by size.
+    first = os.path.join(d, "cases", "case-000", "report.json")
+    if os.path.exists(first):
+        sig = json.load(open(first)).get("signatures_sd_per_prior_span", {})
+        names = sorted(sig)
+        if len(names) >= 2:
+            meas = sorted(sig[names[0]])
+            vec = {e: [sig[e].get(m, 0.0) for m in meas] for e in names}
+            norm = {e: sum(v * v for v in vec[e]) ** 0.5 for e in names}
+            pairs = []
+            for i, a in enumerate(names):
+                for b_ in names[i + 1:]:
+                    if norm[a] > 0 and norm[b_] > 0:
+                        c = sum(x * y for x, y in zip(vec[a], vec[b_])) / (norm[a] * norm[b_])
+                        pairs.append((abs(c), c, a, b_))
+            pairs.sort(reverse=True)
+            print("Most alike signatures (cosine over %d measurands, in seed sd; length across the prior):\n" % len(meas))
+            print("| effects | cosine | lengths |")
+            print("|---|---|---|")
+            for _, c, a, b_ in pairs[:8]:
+                print("| %s, %s | %+.3f | %.1f, %.1f |" % (a, b_, c, norm[a], norm[b_]))
+            print()
