@@ -157,8 +157,13 @@ TEST_F(Cli, BadInputExitsNonZeroNamingFileAndKeyAndWritesNothing) {
 
 TEST_F(Cli, InterruptedRunLeavesNoFile) {
   const fs::path sc = write("s.toml", scene("lab-3d.toml"));
-  const std::string cmd = std::string(MILLSIM_BINARY) + " run " + sc.string() + " --duration 100 --quiet --out " +
-                          (dir / "out.h5").string() + " & p=$!; sleep 2; kill -INT $p; wait $p; exit $?";
+  // The signal goes once the run's temporary file exists: the handler is installed
+  // before any file is opened, and a signal sent before it (a slow start under the
+  // sanitizers on a loaded machine) would be ignored, as a background job's SIGINT is.
+  const std::string out = (dir / "out.h5").string();
+  const std::string cmd = std::string(MILLSIM_BINARY) + " run " + sc.string() + " --duration 100 --quiet --out " + out +
+                          " & p=$!; i=0; while [ $i -lt 1200 ] && ! ls " + out +
+                          ".tmp* >/dev/null 2>&1; do sleep 0.1; i=$((i+1)); done; kill -INT $p; wait $p; exit $?";
   const int status = std::system(("sh -c '" + cmd + "' 2> /dev/null").c_str());
   EXPECT_EQ(WEXITSTATUS(status), 130);
   EXPECT_FALSE(any_output());
