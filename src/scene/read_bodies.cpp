@@ -58,6 +58,16 @@ BodyModel read_body(const TableReader& t, Materials& mats, const std::filesystem
   return b;
 }
 
+// What a gyro and an accelerometer share: white noise (on or off, its sd) and the
+// range at which the reading saturates (on or off).
+template <class Sensor>
+void read_noise_and_range(const TableReader& t, Sensor& s) {
+  s.noise = t.number("noise", 1.0) != 0;
+  s.noise_sd = t.in_range("noise_sd", 0.0, 100.0, s.noise_sd);
+  s.saturate = t.number("saturate", 1.0) != 0;
+  s.range = t.positive("range", s.range);
+}
+
 // Sub-tables gyro, accelerometers, temperature, camera switch the instruments on.
 InstrumentSpec read_instruments(const TableReader& t) {
   InstrumentSpec spec;
@@ -65,11 +75,8 @@ InstrumentSpec read_instruments(const TableReader& t) {
     const TableReader g = t.table("gyro");
     GyroSpec s;
     s.rate = g.in_range("rate", 1.0, 1e5, s.rate);
-    s.noise = g.number("noise", 1.0) != 0;
-    s.noise_sd = g.in_range("noise_sd", 0.0, 100.0, s.noise_sd);
+    read_noise_and_range(g, s);
     s.bias = g.vec3("bias", s.bias);
-    s.saturate = g.number("saturate", 1.0) != 0;
-    s.range = g.positive("range", s.range);
     spec.gyro = s;
   }
   if (t.has("accelerometers")) {
@@ -78,10 +85,7 @@ InstrumentSpec read_instruments(const TableReader& t) {
     s.rate = a.in_range("rate", 1.0, 1e5, s.rate);
     s.offsets[0] = a.vec3("offset_1", s.offsets[0]);
     s.offsets[1] = a.vec3("offset_2", s.offsets[1]);
-    s.noise = a.number("noise", 1.0) != 0;
-    s.noise_sd = a.in_range("noise_sd", 0.0, 100.0, s.noise_sd);
-    s.saturate = a.number("saturate", 1.0) != 0;
-    s.range = a.positive("range", s.range);
+    read_noise_and_range(a, s);
     spec.accel = s;
   }
   if (t.has("temperature")) {
