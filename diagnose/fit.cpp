@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "diagnose/features.hpp"
+#include "stats/moments.hpp"
 
 namespace millsim::diagnose {
 
@@ -286,11 +287,10 @@ Spread long_spread(const SlowNoise& slow, const std::string& name) {
   Spread sp;
   sp.n = static_cast<int>(v.size());
   if (v.empty()) return sp;
-  for (double x : v) sp.mean += x;
-  sp.mean /= static_cast<double>(v.size());
-  double ss = 0;
-  for (double x : v) ss += (x - sp.mean) * (x - sp.mean);
-  sp.var = v.size() > 1 ? ss / static_cast<double>(v.size() - 1) : NAN;
+  sp.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  // stats::central_moments, not stats::moments: a measurand may be NaN in a piece, and
+  // that must reach the caller as NaN rather than as an exception.
+  sp.var = v.size() > 1 ? stats::central_moments(v, sp.mean).s2 / static_cast<double>(v.size() - 1) : NAN;
   return sp;
 }
 
