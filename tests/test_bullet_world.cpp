@@ -5,17 +5,22 @@
 //  - the mill parts are kinematic bodies moved by the drive: pose theta(t) and liner
 //    velocity omega(t) x r at the contact points, during the ramp as after it;
 //  - Bullet integrates: one tick from a known force is v + dt (F/m + g), x + dt v';
-//  - the world serialises to Bullet's own .bullet format (double precision header).
+//  - the world serialises to Bullet's own .bullet format (double precision header);
+//  - the balls' packed update is Bullet's per-body path to the bit: lab-3d's charge,
+//    dropped and driven, and its btRigidBodies as Bullet's own calls leave them.
 #include <btBulletDynamicsCommon.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
 
 #include "dynamics/bullet_world.hpp"
+#include "dynamics/initial_state.hpp"
 #include "fixtures.hpp"
+#include "scene/load_scene.hpp"
 
 namespace millsim::test {
 namespace {
@@ -107,6 +112,57 @@ TEST(BulletWorld, TheWorldSerialisesToBulletsFormat) {
   EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
   std::filesystem::remove(path);
   EXPECT_THROW(ws.world->serialize("/nonexistent-dir/w.bullet"), std::runtime_error);
+}
+
+template <class V>
+bool same_bytes(const std::vector<V>& x, const std::vector<V>& y) {
+  return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(V)) == 0;
+}
+
+bool same_bytes(const btVector3& a, const btVector3& b) { return std::memcmp(&a, &b, 3 * sizeof(btScalar)) == 0; }
+
+TEST(BulletWorld, ThePackedBallUpdateIsBulletsToTheBit) {
+  const std::string path = std::string(MILLSIM_SOURCE_DIR) + "/scenes/lab-3d.toml";
+  const std::vector<std::string> over = {"simulation.settle_time=0.05", "drive.ramp_time=0"};
+  const MillModel packed = load_scene(path, over);
+  std::vector<std::string> calls_over = over;
+  calls_over.push_back("simulation.ball_update=\"bullet\"");
+  const MillModel calls = load_scene(path, calls_over);
+  ASSERT_EQ(packed.ball_update, BallUpdate::Packed);
+  ASSERT_EQ(calls.ball_update, BallUpdate::BulletCalls);
+  MillState a = initial_state(packed), b = initial_state(calls);
+  Workspace wa(packed), wb(calls);
+  // Lattice fall, landing and the drive (2,000 steps); halfway, a ball is moved and
+  // spun from outside, as a test or a start file does, which both paths must take up.
+  for (int k = 0; k < 2000; ++k) {
+    if (k == 1000) {
+      for (MillState* s : {&a, &b}) {
+        s->x[7] += Vec3(0, 0.01, 0);
+        s->q[7] = (Quat(Eigen::AngleAxisd(0.3, Vec3::UnitX())) * s->q[7]).normalized();
+        s->w[7] = Vec3(40, -3, 2);
+      }
+    }
+    step(packed, a, wa);
+    step(calls, b, wb);
+  }
+  EXPECT_GT(a.contacts.size(), 1000u);
+  EXPECT_TRUE(same_bytes(a.x, b.x));
+  EXPECT_TRUE(same_bytes(a.v, b.v));
+  EXPECT_TRUE(same_bytes(a.w, b.w));
+  EXPECT_TRUE(same_bytes(a.q, b.q));
+  EXPECT_EQ(a.energy.kick, b.energy.kick);
+  // The btRigidBodies behind the packed update hold what Bullet's own calls left.
+  for (int i : {0, 7, static_cast<int>(packed.bodies.size()) - 1}) {
+    const btRigidBody& ra = wa.world->body(i);
+    const btRigidBody& rb = wb.world->body(i);
+    EXPECT_TRUE(same_bytes(ra.getWorldTransform().getOrigin(), rb.getWorldTransform().getOrigin())) << i;
+    for (int r = 0; r < 3; ++r) {
+      EXPECT_TRUE(same_bytes(ra.getWorldTransform().getBasis()[r], rb.getWorldTransform().getBasis()[r])) << i;
+      EXPECT_TRUE(same_bytes(ra.getInvInertiaTensorWorld()[r], rb.getInvInertiaTensorWorld()[r])) << i;
+    }
+    EXPECT_TRUE(same_bytes(ra.getLinearVelocity(), rb.getLinearVelocity())) << i;
+    EXPECT_TRUE(same_bytes(ra.getAngularVelocity(), rb.getAngularVelocity())) << i;
+  }
 }
 
 }  // namespace

@@ -33,6 +33,14 @@ struct TickIo {
   std::vector<Vec3> last_x, last_v, last_w;
   std::vector<Quat> last_q;
 
+  // The balls' packed copy of the btRigidBody fields a tick reads (BallUpdate).
+  std::vector<char> packed;              // per body: updated from the packed copy
+  std::vector<btQuaternion> turn;        // the attitude m_worldTransform's basis is made from
+  std::vector<btQuaternion> orn0;        // that basis as a quaternion (getRotation)
+  std::vector<btMatrix3x3> inv_inertia;  // m_invInertiaTensorWorld
+  std::vector<btScalar> inv_mass;        // m_inverseMass
+  bool mirror_stale = false;             // the btRigidBodies lag the packed copy
+
   // Body i takes the state's pose and velocities if they are not the ones it wrote.
   void take_changes(btRigidBody& b, std::size_t i) const {
     const MillState& s = *state;
@@ -96,6 +104,56 @@ void advance(btRigidBody& b, std::size_t i, btScalar dt, TickIo& io) {
   io.last_w[i] = s.w[i];
 }
 
+// A ball's tick from a packed copy of what Bullet's routines read, in the order they
+// read it: applyCentralForce and applyTorque on cleared sums, integrateVelocities
+// (btRigidBody.cpp: v += F (1/m dt), w += (I_w^-1 M) dt, the clamp at pi/2 per tick),
+// then btTransformUtil::integrateTransform's exponential map (btTransformUtil.h) and the
+// basis it makes. The operations are Bullet's, on the same operands, so the bytes are
+// the ones Bullet's own per-body path gives (BulletWorld.ThePackedBallUpdateIsBulletsToTheBit).
+// Saved: the walk over 1.3 kB btRigidBodies, and integrateTransform's conversion of the
+// basis back to the quaternion the last tick already had (orn0 below).
+// A ball's world inertia is set when its pose is set (setCenterOfMassTransform's
+// updateInertiaTensor) and left as it is after: R I R^T of a ball is I.
+void update_ball(btRigidBody& b, std::size_t i, btScalar dt, TickIo& io) {
+  MillState& s = *io.state;
+  if (s.x[i] != io.last_x[i] || s.q[i].coeffs() != io.last_q[i].coeffs()) {
+    // Posed from outside (the first tick, a test, a start file): Bullet sets the pose
+    // and its world inertia, and the packed copy takes both from it.
+    b.setCenterOfMassTransform(btTransform(to_bt(s.q[i]), to_bt(s.x[i])));
+    b.getWorldTransform().getBasis().getRotation(io.orn0[i]);
+    io.inv_inertia[i] = b.getInvInertiaTensorWorld();
+  }
+  const btVector3 force = btVector3(0, 0, 0) + (to_bt(io.force[i]) + io.weight[i]);
+  const btVector3 torque = btVector3(0, 0, 0) + to_bt(io.moment[i]);
+  btVector3 v = to_bt(s.v[i]), w = to_bt(s.w[i]);
+  v += force * (io.inv_mass[i] * dt);
+  w += io.inv_inertia[i] * torque * dt;
+  const btScalar speed = w.length();
+  if (speed * dt > SIMD_HALF_PI) w *= (SIMD_HALF_PI / dt) / speed;
+
+  const btVector3 x = to_bt(s.x[i]) + v * dt;
+  btScalar angle = 0;
+  if (w.length2() > SIMD_EPSILON) angle = btSqrt(w.length2());
+  if (angle * dt > ANGULAR_MOTION_THRESHOLD) angle = ANGULAR_MOTION_THRESHOLD / dt;
+  const btVector3 axis = angle < btScalar(0.001)
+                             ? w * (btScalar(0.5) * dt - (dt * dt * dt) * (btScalar(0.020833333333)) * angle * angle)
+                             : w * (btSin(btScalar(0.5) * angle * dt) / angle);
+  btQuaternion turn = btQuaternion(axis.x(), axis.y(), axis.z(), btCos(angle * dt * btScalar(0.5))) * io.orn0[i];
+  turn.safeNormalize();
+  if (turn.length2() > SIMD_EPSILON) {
+    io.turn[i] = turn;
+    btMatrix3x3(turn).getRotation(io.orn0[i]);  // the basis Bullet stores, as the next tick reads it
+  }
+  s.x[i] = from_bt(x);
+  s.q[i] = from_bt(io.orn0[i]);
+  s.v[i] = from_bt(v);
+  s.w[i] = from_bt(w);
+  io.last_x[i] = s.x[i];
+  io.last_v[i] = s.v[i];
+  io.last_q[i] = s.q[i];
+  io.last_w[i] = s.w[i];
+}
+
 // With no constraints and no manifolds, the only job Bullet's discrete world gives
 // its solver is the velocity update from the applied forces. The sequential-impulse
 // solver does it through its solver-body pool (setup, writeback); this one calls
@@ -117,10 +175,15 @@ class BodyUpdate final : public btConstraintSolver {
     for_blocks(static_cast<std::size_t>(n), kBodiesPerBlock, io->threads, [&](std::size_t, std::size_t i0, std::size_t i1) {
       for (std::size_t i = i0; i < i1; ++i) {
         btRigidBody& b = *static_cast<btRigidBody*>(bodies[i]);
+        if (io->packed[i]) {
+          update_ball(b, i, dt, *io);
+          continue;
+        }
         update_velocity(b, i, dt);
         advance(b, i, dt, *io);
       }
     });
+    io->mirror_stale = true;
     return 0;
   }
   void update_velocity(btRigidBody& b, std::size_t i, btScalar dt) const {
@@ -239,6 +302,8 @@ struct BulletWorld::Impl {
   PreTick pre = nullptr;
   void* user = nullptr;
 
+  void sync_mirror();
+
   static void on_pre_tick(btDynamicsWorld* w, btScalar) {
     auto* self = static_cast<Impl*>(w->getWorldUserInfo());
     // saveKinematicState has just set each part's velocity from two poses; the
@@ -302,6 +367,16 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>(m.dr
   }
   w.io.planar = m.planar;
   w.io.threads = m.threads;
+  // Balls take the packed update unless the scene asks for Bullet's own per-body calls;
+  // planar balls keep those (their velocities are projected after the update).
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+    const btRigidBody& b = *w.bodies[i];
+    w.io.packed.push_back(m.ball_update == BallUpdate::Packed && w.io.isotropic[i] && !m.planar);
+    w.io.inv_mass.push_back(b.getInvMass());
+  }
+  w.io.turn.resize(m.bodies.size());
+  w.io.orn0.resize(m.bodies.size());
+  w.io.inv_inertia.resize(m.bodies.size());
   force.assign(m.bodies.size(), Vec3::Zero());
   moment = force;
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -339,7 +414,23 @@ void BulletWorld::tick(const MillModel& m, MillState& s, PreTick pre_tick, void*
   w.pre = nullptr;
 }
 
+// The packed balls' btRigidBodies take the pose and velocities the packed update
+// holds (their world inertia is already the one it uses): what Bullet's own per-body
+// path would have left in them.
+void BulletWorld::Impl::sync_mirror() {
+  if (!io.mirror_stale) return;
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (!io.packed[i]) continue;
+    btRigidBody& b = *bodies[i];
+    b.setWorldTransform(btTransform(btMatrix3x3(io.turn[i]), to_bt(io.last_x[i])));
+    b.setLinearVelocity(to_bt(io.last_v[i]));
+    b.setAngularVelocity(to_bt(io.last_w[i]));
+  }
+  io.mirror_stale = false;
+}
+
 void BulletWorld::serialize(const std::string& path) const {
+  impl_->sync_mirror();
   btDefaultSerializer ser;
   impl_->world.serialize(&ser);
   // The bytes as they are; the writer renames a complete temporary into place.
@@ -347,7 +438,10 @@ void BulletWorld::serialize(const std::string& path) const {
                                               static_cast<std::size_t>(ser.getCurrentBufferSize())));
 }
 
-btRigidBody& BulletWorld::body(int i) { return *impl_->bodies[i]; }
+btRigidBody& BulletWorld::body(int i) {
+  impl_->sync_mirror();
+  return *impl_->bodies[i];
+}
 btRigidBody& BulletWorld::part(int p) { return *impl_->parts[p]; }
 
 }  // namespace millsim

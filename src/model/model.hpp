@@ -22,6 +22,9 @@ enum class CollisionBackend { Analytic, Bullet };
 // How an asymmetric body turns: the symmetric splitting of the free rigid body
 // (energy and |L| kept), or Bullet's implicit gyroscopic step (first-order loss).
 enum class GyroscopicStep { Splitting, BulletImplicit };
+// How a ball's tick runs: Bullet's per-body routines on its btRigidBody, or the same
+// operations on a packed copy of what they read (docs/bullet.md; the same bytes).
+enum class BallUpdate { Packed, BulletCalls };
 
 enum class ChargeOutput { Full, None };
 enum class OutputPrecision { Float64, Float32 };
@@ -74,6 +77,7 @@ struct MillModel {
   bool planar = false;
   CollisionBackend backend = CollisionBackend::Analytic;
   GyroscopicStep gyroscopic = GyroscopicStep::Splitting;
+  BallUpdate ball_update = BallUpdate::Packed;
 
   std::string scene_path;          // where the scene came from ("" if built in code)
   std::string resolved_scene;      // TOML text with every default and override filled in

@@ -75,6 +75,9 @@ SimulationChoice read_simulation(const TableReader& sim, MillModel& m) {
   const std::string gyro = sim.string("gyroscopic", "splitting");
   if (gyro != "splitting" && gyro != "bullet") sim.fail("gyroscopic", "must be \"splitting\" or \"bullet\"");
   m.gyroscopic = gyro == "bullet" ? GyroscopicStep::BulletImplicit : GyroscopicStep::Splitting;
+  const std::string balls = sim.string("ball_update", "packed");
+  if (balls != "packed" && balls != "bullet") sim.fail("ball_update", "must be \"packed\" or \"bullet\"");
+  m.ball_update = balls == "bullet" ? BallUpdate::BulletCalls : BallUpdate::Packed;
   if (m.planar && m.gravity.z() != 0)
     sim.fail("planar", "needs gravity in the x-y plane (simulation.gravity[2] = 0): z is held fixed");
   c.backend = sim.string("collision", "auto");
