@@ -6,7 +6,8 @@
 // contact, its own next history entry and its block's partial sums), then each
 // body gathers its contacts' loads in contact order. Every sum is therefore
 // taken in an order fixed by the state alone: the same bytes for any thread count
-// (docs/numerics.md, Threads).
+// (docs/numerics.md, Threads). One thread adds each contact's loads to its bodies
+// as it goes, in that same order, which is the same bytes without the gather.
 #include <algorithm>
 #include <utility>
 
@@ -17,7 +18,8 @@ namespace millsim {
 namespace {
 
 
-void evaluate(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, Workspace::BlockSums& sum) {
+void evaluate(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, Workspace::BlockSums& sum,
+              Workspace::ContactLoad& load) {
   const Contact& c = s.contacts[ci];
   const Workspace::BodyKin& A = ws.kin[c.a];
   const Vec3 w_mill = Vec3(0, 0, s.mill_omega);
@@ -63,7 +65,6 @@ void evaluate(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, W
   ws.next_history.entries[ws.slot[ci]] = HistoryEntry{c.b, c.normal, h, f.e_t, f.e_r, false};
 
   const Vec3 fn = f.fn * k.n;
-  Workspace::ContactLoad& load = ws.load[ci];
   load.force = fn + f.ft;
   load.moment_a = k.ra.cross(fn) + f.ma_t + f.m_roll;
   // The tangential law dissipates at the full slip velocity, whose spin part is
@@ -111,9 +112,10 @@ void add(Workspace::BlockSums& to, const Workspace::BlockSums& x) {
   b.d_torque += x.books.d_torque;
 }
 
-// Each body's contacts in contact order, a's and b's alike (counting sort), and
-// each contact's slot in the next history table, grouped by a in contact order.
-void index_contacts_by_body(const MillState& s, Workspace& ws) {
+// Each body's contacts in contact order, a's and b's alike (counting sort; only where
+// the loads are gathered), and each contact's slot in the next history table, grouped
+// by a in contact order.
+void index_contacts_by_body(const MillState& s, Workspace& ws, bool gathered) {
   const std::size_t n = ws.hot.size();
   ws.by_body_start.assign(n + 1, 0);
   HistoryTable& next = ws.next_history;
@@ -127,17 +129,42 @@ void index_contacts_by_body(const MillState& s, Workspace& ws) {
     ws.by_body_start[i + 1] += ws.by_body_start[i];
     next.start[i + 1] += next.start[i];
   }
-  ws.by_body.resize(ws.by_body_start[n]);
   next.entries.resize(s.contacts.size());
   ws.slot.resize(s.contacts.size());
-  ws.by_body_fill.assign(ws.by_body_start.begin(), ws.by_body_start.end() - 1);
   ws.slot_fill.assign(next.start.begin(), next.start.end() - 1);
+  if (!gathered) {
+    for (std::size_t ci = 0; ci < s.contacts.size(); ++ci) ws.slot[ci] = ws.slot_fill[s.contacts[ci].a]++;
+    return;
+  }
+  ws.by_body.resize(ws.by_body_start[n]);
+  ws.by_body_fill.assign(ws.by_body_start.begin(), ws.by_body_start.end() - 1);
   for (std::size_t ci = 0; ci < s.contacts.size(); ++ci) {
     const Contact& c = s.contacts[ci];
     ws.by_body[ws.by_body_fill[c.a]++] = static_cast<int>(ci);
     ws.slot[ci] = ws.slot_fill[c.a]++;
     if (c.b >= 0) ws.by_body[ws.by_body_fill[c.b]++] = -1 - static_cast<int>(ci);  // negative: as b
   }
+}
+
+// Body i's loads from this step's contacts, in contact order.
+void gather_loads(Workspace& ws, std::size_t i) {
+  Vec3 f = Vec3::Zero(), mo = Vec3::Zero();
+  double heat = 0;
+  for (int j = ws.by_body_start[i]; j < ws.by_body_start[i + 1]; ++j) {
+    const int ref = ws.by_body[j];
+    const Workspace::ContactLoad& l = ws.load[ref >= 0 ? ref : -1 - ref];
+    if (ref >= 0) {
+      f += l.force;
+      mo += l.moment_a;
+    } else {
+      f -= l.force;
+      mo += l.moment_b;
+    }
+    heat += l.heat;
+  }
+  ws.force[i] = f;
+  ws.moment[i] = mo;
+  ws.power[i] = heat;
 }
 
 }  // namespace
@@ -148,8 +175,11 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     for (std::size_t i = i0; i < i1; ++i) ws.kin[i] = Workspace::BodyKin{s.x[i], s.v[i], s.w[i], ws.hot[i]};
   });
   match_history(m, s, ws);
-  index_contacts_by_body(s, ws);
-  ws.load.resize(nc);
+  // On one thread each contact's loads go onto its two bodies as it is evaluated: in
+  // contact order, which is the order the gather below adds them in, so the sums are
+  // the same bytes; it saves writing and re-reading every contact's loads.
+  const bool gathered = m.threads > 1;
+  index_contacts_by_body(s, ws, gathered);
   const std::size_t blocks = block_count(nc, kContactsPerBlock);
   Workspace::BlockSums zero;
   zero.parts.assign(m.parts.size(), Workspace::PartLoad{});
@@ -160,15 +190,37 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     std::fill(b.parts.begin(), b.parts.end(), Workspace::PartLoad{});
     b.books = Workspace::StepBooks{};
   }
-  for_blocks(nc, kContactsPerBlock, m.threads, [&](std::size_t k, std::size_t c0, std::size_t c1) {
-    for (std::size_t ci = c0; ci < c1; ++ci) evaluate(m, s, ws, ci, ws.block_sums[k]);
-  });
+  if (gathered) {
+    ws.load.resize(nc);
+    for_blocks(nc, kContactsPerBlock, m.threads, [&](std::size_t k, std::size_t c0, std::size_t c1) {
+      for (std::size_t ci = c0; ci < c1; ++ci) evaluate(m, s, ws, ci, ws.block_sums[k], ws.load[ci]);
+    });
+  } else {
+    std::fill(ws.force.begin(), ws.force.end(), Vec3::Zero());
+    std::fill(ws.moment.begin(), ws.moment.end(), Vec3::Zero());
+    std::fill(ws.power.begin(), ws.power.end(), 0.0);
+    for (std::size_t k = 0; k < blocks; ++k) {
+      for (std::size_t ci = k * kContactsPerBlock; ci < std::min(nc, (k + 1) * kContactsPerBlock); ++ci) {
+        Workspace::ContactLoad l;
+        evaluate(m, s, ws, ci, ws.block_sums[k], l);
+        const Contact& c = s.contacts[ci];
+        ws.force[c.a] += l.force;
+        ws.moment[c.a] += l.moment_a;
+        ws.power[c.a] += l.heat;
+        if (c.b >= 0) {
+          ws.force[c.b] -= l.force;
+          ws.moment[c.b] += l.moment_b;
+          ws.power[c.b] += l.heat;
+        }
+      }
+    }
+  }
   Workspace::BlockSums total = zero;
   for (const auto& b : ws.block_sums) add(total, b);
 
-  // Each body sums its loads in contact order; a spring of its last step that no
-  // contact continued lets go of its energy, heating this body here and its
-  // partner after the pass.
+  // Each body sums its loads in contact order (unless they went onto it above); a
+  // spring of its last step that no contact continued lets go of its energy, heating
+  // this body here and its partner after the pass.
   const std::size_t body_blocks = block_count(n, kBodiesPerBlock);
   ws.released.resize(body_blocks);
   for (auto& r : ws.released) {
@@ -178,31 +230,15 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
   for_blocks(n, kBodiesPerBlock, m.threads, [&](std::size_t k, std::size_t i0, std::size_t i1) {
     Workspace::Released& rel = ws.released[k];
     for (std::size_t i = i0; i < i1; ++i) {
-      Vec3 f = Vec3::Zero(), mo = Vec3::Zero();
-      double heat = 0;
-      for (int j = ws.by_body_start[i]; j < ws.by_body_start[i + 1]; ++j) {
-        const int ref = ws.by_body[j];
-        const Workspace::ContactLoad& l = ws.load[ref >= 0 ? ref : -1 - ref];
-        if (ref >= 0) {
-          f += l.force;
-          mo += l.moment_a;
-        } else {
-          f -= l.force;
-          mo += l.moment_b;
-        }
-        heat += l.heat;
-      }
+      if (gathered) gather_loads(ws, i);
       for (const HistoryEntry& e : s.history[i]) {
         if (e.taken) continue;
         rel.lost_t += e.e_t;
         rel.lost_r += e.e_r;
         const double h = (e.e_t + e.e_r) / m.dt;
-        heat += h;
+        ws.power[i] += h;
         if (e.b >= 0) rel.partner.push_back({e.b, h});
       }
-      ws.force[i] = f;
-      ws.moment[i] = mo;
-      ws.power[i] = heat;
     }
   });
   for (const auto& rel : ws.released) {
