@@ -14,6 +14,9 @@ O=studies/diagnosis/out
 mkdir -p "$O"
 "$M" diagnose-blind --scene scenes/lab-2d-generated.toml --cases 36 --seed 1 --p-none 0.2 --lab-duration 300 \
     --out "$O/blind2d" -j2 --confirm-seeds 2
+# A fresh draw on the same library: 36 cases that never informed the method (17 min of labs).
+"$M" diagnose-blind --scene scenes/lab-2d-generated.toml --cases 36 --seed 2 --p-none 0.2 --lab-duration 300 \
+    --out "$O/blind2d-s2" --library "$O/blind2d/library" -j2 --confirm-seeds 2
 "$M" diagnose data/thesis/thesis-data.json#in_situ_2d --scene scenes/lab-2d-generated.toml \
     --library "$O/blind2d/library" --out "$O/thesis2d" -j2
 "$M" diagnose data/thesis/thesis-data.json#in_situ_2d --scene scenes/lab-2d-generated.toml \
