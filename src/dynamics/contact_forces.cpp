@@ -192,9 +192,14 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
   }
   if (gathered) {
     ws.load.resize(nc);
-    for_blocks(nc, kContactsPerBlock, m.threads, [&](std::size_t k, std::size_t c0, std::size_t c1) {
-      for (std::size_t ci = c0; ci < c1; ++ci) evaluate(m, s, ws, ci, ws.block_sums[k], ws.load[ci]);
-    });
+    // A block of contacts runs on the thread that moved the first one's body a.
+    const auto body_block = [&](std::size_t k) {
+      return static_cast<std::size_t>(s.contacts[k * kContactsPerBlock].a) / kBodiesPerBlock;
+    };
+    for_blocks_by_body(nc, kContactsPerBlock, m.threads, block_count(n, kBodiesPerBlock), body_block,
+                       [&](std::size_t k, std::size_t c0, std::size_t c1) {
+                         for (std::size_t ci = c0; ci < c1; ++ci) evaluate(m, s, ws, ci, ws.block_sums[k], ws.load[ci]);
+                       });
   } else {
     std::fill(ws.force.begin(), ws.force.end(), Vec3::Zero());
     std::fill(ws.moment.begin(), ws.moment.end(), Vec3::Zero());
