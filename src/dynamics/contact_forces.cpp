@@ -177,7 +177,7 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
   match_history(m, s, ws);
   // On one thread each contact's loads go onto its two bodies as it is evaluated: in
   // contact order, which is the order the gather below adds them in, so the sums are
-  // the same bytes; it saves writing and re-reading every contact's loads.
+  // the same bytes; it saves the sort of the contacts by body and reading the loads back.
   const bool gathered = m.threads > 1;
   index_contacts_by_body(s, ws, gathered);
   const std::size_t blocks = block_count(nc, kContactsPerBlock);
@@ -190,8 +190,8 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     std::fill(b.parts.begin(), b.parts.end(), Workspace::PartLoad{});
     b.books = Workspace::StepBooks{};
   }
+  ws.load.resize(nc);  // kept on one thread too: tests and instruments read a contact's loads
   if (gathered) {
-    ws.load.resize(nc);
     // A block of contacts runs on the thread that moved the first one's body a.
     const auto body_block = [&](std::size_t k) {
       return static_cast<std::size_t>(s.contacts[k * kContactsPerBlock].a) / kBodiesPerBlock;
@@ -206,7 +206,7 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     std::fill(ws.power.begin(), ws.power.end(), 0.0);
     for (std::size_t k = 0; k < blocks; ++k) {
       for (std::size_t ci = k * kContactsPerBlock; ci < std::min(nc, (k + 1) * kContactsPerBlock); ++ci) {
-        Workspace::ContactLoad l;
+        Workspace::ContactLoad& l = ws.load[ci];
         evaluate(m, s, ws, ci, ws.block_sums[k], l);
         const Contact& c = s.contacts[ci];
         ws.force[c.a] += l.force;
