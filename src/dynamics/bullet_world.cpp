@@ -132,8 +132,8 @@ void update_ball(btRigidBody& b, std::size_t i, btScalar dt, TickIo& io) {
   if (speed * dt > SIMD_HALF_PI) w *= (SIMD_HALF_PI / dt) / speed;
 
   const btVector3 x = to_bt(s.x[i]) + v * dt;
-  btScalar angle = 0;
-  if (w.length2() > SIMD_EPSILON) angle = btSqrt(w.length2());
+  const btScalar angle2 = w.length2();
+  btScalar angle = angle2 > SIMD_EPSILON ? btSqrt(angle2) : btScalar(0);
   if (angle * dt > ANGULAR_MOTION_THRESHOLD) angle = ANGULAR_MOTION_THRESHOLD / dt;
   const btVector3 axis = angle < btScalar(0.001)
                              ? w * (btScalar(0.5) * dt - (dt * dt * dt) * (btScalar(0.020833333333)) * angle * angle)

@@ -117,18 +117,10 @@ void add(Workspace::BlockSums& to, const Workspace::BlockSums& x) {
 // by a in contact order.
 void index_contacts_by_body(const MillState& s, Workspace& ws, bool gathered) {
   const std::size_t n = ws.hot.size();
-  ws.by_body_start.assign(n + 1, 0);
   HistoryTable& next = ws.next_history;
   next.start.assign(n + 1, 0);
-  for (const Contact& c : s.contacts) {
-    ++ws.by_body_start[c.a + 1];
-    ++next.start[c.a + 1];
-    if (c.b >= 0) ++ws.by_body_start[c.b + 1];
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    ws.by_body_start[i + 1] += ws.by_body_start[i];
-    next.start[i + 1] += next.start[i];
-  }
+  for (const Contact& c : s.contacts) ++next.start[c.a + 1];
+  for (std::size_t i = 0; i < n; ++i) next.start[i + 1] += next.start[i];
   next.entries.resize(s.contacts.size());
   ws.slot.resize(s.contacts.size());
   ws.slot_fill.assign(next.start.begin(), next.start.end() - 1);
@@ -136,6 +128,12 @@ void index_contacts_by_body(const MillState& s, Workspace& ws, bool gathered) {
     for (std::size_t ci = 0; ci < s.contacts.size(); ++ci) ws.slot[ci] = ws.slot_fill[s.contacts[ci].a]++;
     return;
   }
+  ws.by_body_start.assign(n + 1, 0);
+  for (const Contact& c : s.contacts) {
+    ++ws.by_body_start[c.a + 1];
+    if (c.b >= 0) ++ws.by_body_start[c.b + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) ws.by_body_start[i + 1] += ws.by_body_start[i];
   ws.by_body.resize(ws.by_body_start[n]);
   ws.by_body_fill.assign(ws.by_body_start.begin(), ws.by_body_start.end() - 1);
   for (std::size_t ci = 0; ci < s.contacts.size(); ++ci) {
@@ -181,6 +179,7 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
   const bool gathered = m.threads > 1;
   index_contacts_by_body(s, ws, gathered);
   const std::size_t blocks = block_count(nc, kContactsPerBlock);
+  const std::size_t body_blocks = block_count(n, kBodiesPerBlock);
   Workspace::BlockSums zero;
   zero.parts.assign(m.parts.size(), Workspace::PartLoad{});
   ws.block_sums.resize(blocks, zero);
@@ -190,13 +189,13 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     std::fill(b.parts.begin(), b.parts.end(), Workspace::PartLoad{});
     b.books = Workspace::StepBooks{};
   }
-  ws.load.resize(nc);  // kept on one thread too: tests and instruments read a contact's loads
+  ws.load.resize(nc);  // kept on one thread too: tests read a contact's loads
   if (gathered) {
     // A block of contacts runs on the thread that moved the first one's body a.
     const auto body_block = [&](std::size_t k) {
       return static_cast<std::size_t>(s.contacts[k * kContactsPerBlock].a) / kBodiesPerBlock;
     };
-    for_blocks_by_body(nc, kContactsPerBlock, m.threads, block_count(n, kBodiesPerBlock), body_block,
+    for_blocks_by_body(nc, kContactsPerBlock, m.threads, body_blocks, body_block,
                        [&](std::size_t k, std::size_t c0, std::size_t c1) {
                          for (std::size_t ci = c0; ci < c1; ++ci) evaluate(m, s, ws, ci, ws.block_sums[k], ws.load[ci]);
                        });
@@ -204,10 +203,10 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     std::fill(ws.force.begin(), ws.force.end(), Vec3::Zero());
     std::fill(ws.moment.begin(), ws.moment.end(), Vec3::Zero());
     std::fill(ws.power.begin(), ws.power.end(), 0.0);
-    for (std::size_t k = 0; k < blocks; ++k) {
-      for (std::size_t ci = k * kContactsPerBlock; ci < std::min(nc, (k + 1) * kContactsPerBlock); ++ci) {
-        Workspace::ContactLoad& l = ws.load[ci];
-        evaluate(m, s, ws, ci, ws.block_sums[k], l);
+    for_blocks(nc, kContactsPerBlock, 1, [&](std::size_t k, std::size_t c0, std::size_t c1) {
+      for (std::size_t ci = c0; ci < c1; ++ci) {
+        const Workspace::ContactLoad& l = ws.load[ci];
+        evaluate(m, s, ws, ci, ws.block_sums[k], ws.load[ci]);
         const Contact& c = s.contacts[ci];
         ws.force[c.a] += l.force;
         ws.moment[c.a] += l.moment_a;
@@ -218,7 +217,7 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
           ws.power[c.b] += l.heat;
         }
       }
-    }
+    });
   }
   Workspace::BlockSums total = zero;
   for (const auto& b : ws.block_sums) add(total, b);
@@ -226,7 +225,6 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
   // Each body sums its loads in contact order (unless they went onto it above); a
   // spring of its last step that no contact continued lets go of its energy, heating
   // this body here and its partner after the pass.
-  const std::size_t body_blocks = block_count(n, kBodiesPerBlock);
   ws.released.resize(body_blocks);
   for (auto& r : ws.released) {
     r.lost_t = r.lost_r = 0;
