@@ -2,11 +2,11 @@
 # The diagnosis's measured cases (docs/diagnosis.md, results): the 2D blind check, the
 # thesis's 2D table (against the CORSim parameters and against the calibrated point),
 # the 3D blind check on the slice and the LIGGGHTS cases against its library.
-# Outputs under studies/diagnosis/out/ (not kept in git). About 4 h on 2 cores: the 2D
+# Outputs under studies/diagnosis/out/ (not kept in git). About 4.5 h on 2 cores: the 2D
 # blind check 1 h (its 324-run library 30 min, 16 long runs 6.5 min, 36 labs 15 min, the
 # diagnoses 8 min); the calibrated point's 181-run library 40 min; the 3D blind check
-# about 2 h (84-run library 45 min, 6 long runs, 30 labs of 27 s, the diagnoses with two
-# confirmation runs each); the three LIGGGHTS labs of 39 s about 20 min.
+# about 2 h 15 min (136-run library 50 min, 6 long runs of 63 s, 30 labs of 63 s, the
+# diagnoses with two confirmation runs each); the three LIGGGHTS labs of 39 s about 20 min.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 M="${MILLSIM:-build/millsim}"
@@ -22,9 +22,14 @@ mkdir -p "$O"
 "$M" diagnose data/thesis/thesis-data.json#in_situ_2d --scene scenes/lab-2d-generated.toml \
     --effects scenes/effects-lab-2d-calibrated.toml --library "$O/lib-cal" --out "$O/thesis2d-cal" -j2
 export MILLSIM="$M"
-"$M" diagnose-blind --scene scenes/lab-3d-slice.toml --cases 30 --seed 1 --p-none 0.2 --lab-duration 27 \
+# 63 s labs (five 12 s pieces) on a fresh draw, the library of 136 runs and six 63 s
+# long runs that scenes/effects-lab-3d-slice.toml now asks for (about 2 h 15 min).
+"$M" diagnose-blind --scene scenes/lab-3d-slice.toml --cases 30 --seed 2 --p-none 0.2 --lab-duration 63 \
     --out "$O/blind3d" -j2 --confirm-seeds 2
-# 39 s driven: three of the library's 12 s windows from t = 3 s.
+# 39 s driven: three of the library's 12 s windows from t = 3 s. The LIGGGHTS results in
+# docs/diagnosis.md were diagnosed against the earlier library (3 seeds, 12 base seeds,
+# six 27 s long runs: `git show 51d0fd7:scenes/effects-lab-3d-slice.toml`); against
+# this one they have not been rerun.
 export DRIVEN=39
 bash bench/peers/liggghts/lab_case.sh scenes/lab-3d-slice.toml "$O/lg-roll" "$O/lab-lg-roll" rolling 0.02
 bash bench/peers/liggghts/lab_case.sh scenes/lab-3d-slice.toml "$O/lg-wall" "$O/lab-lg-wall" endwall 0.1
