@@ -2,11 +2,11 @@
 # The diagnosis's measured cases (docs/diagnosis.md, results): the 2D blind check, the
 # thesis's 2D table (against the CORSim parameters and against the calibrated point),
 # the 3D blind check on the slice and the LIGGGHTS cases against its library.
-# Outputs under studies/diagnosis/out/ (not kept in git). About 4.5 h on 2 cores: the 2D
+# Outputs under studies/diagnosis/out/ (not kept in git). About 4.6 h on 2 cores: the 2D
 # blind check 1 h (its 324-run library 30 min, 16 long runs 6.5 min, 36 labs 15 min, the
 # diagnoses 8 min); the calibrated point's 181-run library 40 min; the 3D blind check
-# about 2 h 15 min (136-run library 50 min, 6 long runs of 63 s, 30 labs of 63 s, the
-# diagnoses with two confirmation runs each); the three LIGGGHTS labs of 39 s about 20 min.
+# about 2 h 20 min (136-run library 65 min, 6 long runs of 63 s 8 min, 30 labs of 63 s
+# 42 min, the diagnoses with two confirmation runs each 22 min); the three LIGGGHTS labs of 39 s about 20 min.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 M="${MILLSIM:-build/millsim}"
@@ -23,7 +23,7 @@ mkdir -p "$O"
     --effects scenes/effects-lab-2d-calibrated.toml --library "$O/lib-cal" --out "$O/thesis2d-cal" -j2
 export MILLSIM="$M"
 # 63 s labs (five 12 s pieces) on a fresh draw, the library of 136 runs and six 63 s
-# long runs that scenes/effects-lab-3d-slice.toml now asks for (about 2 h 15 min).
+# long runs that scenes/effects-lab-3d-slice.toml now asks for (about 2 h 20 min).
 "$M" diagnose-blind --scene scenes/lab-3d-slice.toml --cases 30 --seed 2 --p-none 0.2 --lab-duration 63 \
     --out "$O/blind3d" -j2 --confirm-seeds 2
 # 39 s driven: three of the library's 12 s windows from t = 3 s. The LIGGGHTS results in
