@@ -32,7 +32,7 @@ std::vector<Feature> features(const nlohmann::json& m) {
     for (const auto& [k, v] : m["zones"]["fractions"].items())
       if (v.is_number()) add("zones." + k, "zones", v.get<double>());
   if (m.contains("track_profile"))
-    for (const char* k : {"toe_deg", "shoulder_deg", "x_mean_m", "y_mean_m"})
+    for (const char* k : {"toe_deg", "shoulder_deg", "x_mean_m", "y_mean_m", "r_outer_m"})
       if (number(m["track_profile"], k)) add(std::string("track.") + k, "track", m["track_profile"][k].get<double>());
   if (m.contains("gyro_clip") && number(m["gyro_clip"], "fraction_any_axis"))
     add("gyro.clip_fraction", "gyro", m["gyro_clip"]["fraction_any_axis"].get<double>());

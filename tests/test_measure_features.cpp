@@ -147,6 +147,18 @@ TEST(TrackProfile, PercentilesOfTheRimAngles) {
   EXPECT_TRUE(to_json(e)["shoulder_deg"].is_null());
 }
 
+TEST(TrackProfile, OuterRadiusIsThe95thPercentileOfTheRadius) {
+  BodySeries b = mill_body();
+  // 21 samples at r = 0, 0.01, ..., 0.20 m, at angles that do not matter; type 7:
+  // h = 20 * 0.95 = 19 -> 0.19 m. The last sample has no forward difference.
+  for (int k = 0; k <= 20; ++k) add_track(b, at(0.01 * k, 37.0 * k));
+  add_track(b, at(0.29, 0));
+  const TrackProfile p = track_profile(b, 0, 1e300);
+  EXPECT_EQ(p.samples, 21u);
+  EXPECT_NEAR(p.r_outer, 0.19, 1e-12);
+  EXPECT_NEAR(to_json(p)["r_outer_m"].get<double>(), 0.19, 1e-12);
+}
+
 void add_gyro(BodySeries& b, const Vec3& w) {
   b.gyro.t.push_back(b.gyro.t.size() * 1e-3);
   b.gyro.v.push_back(w);
@@ -355,6 +367,29 @@ TEST(ExportLabFeatures, LabFolderMeasuresLikeTheRun) {
   const nlohmann::json bare = measure_json(d, d / "lab", "b.json", from);
   EXPECT_EQ(bare["drive_torque"], (nlohmann::json{{"error", "no torque.csv"}}));
   EXPECT_EQ(bare["zones"], run["zones"]);
+}
+
+// The outer radius sees the body's size: a disk resting on the shell of a mill with no
+// other charge has its centre at R - d/2, pressed into the shell by its weight m g / k_n
+// (0.65 mm at lab-2d's 1e4 N/m; the second instrumented disk may lie on it: twice that).
+// Run at two diameters, each outer radius must sit in that band, and their difference
+// must be half the diameters' difference.
+TEST(TrackProfile, OuterRadiusOfALoneDiskIsTheShellLessItsRadius) {
+  test::TempDir d;
+  const double R = 0.762, m = 0.66223, kn = 1e4, sag = 2 * m * 9.81 / kn;
+  double r_outer[2];
+  const double dia[2] = {0.115, 0.125};
+  for (int i = 0; i < 2; ++i) {
+    const std::string run = "r" + std::to_string(i) + ".h5";
+    char set[96];
+    std::snprintf(set, sizeof set, " --set charge.count=0 --set 'instrumented[disk_1].diameter=%g'", dia[i]);
+    ASSERT_EQ(test::run_millsim(d, "run " + kScene + " --out " + d / run + kShort + set).rc, 0);
+    const nlohmann::json j = measure_json(d, d / run, "m" + std::to_string(i) + ".json", " --body disk_1");
+    r_outer[i] = j["track_profile"]["r_outer_m"].get<double>();
+    EXPECT_GT(r_outer[i], R - dia[i] / 2) << dia[i];
+    EXPECT_LT(r_outer[i], R - dia[i] / 2 + sag) << dia[i];
+  }
+  EXPECT_NEAR(r_outer[0] - r_outer[1], (dia[1] - dia[0]) / 2, 0.5e-3);
 }
 
 TEST(ExportLabFeatures, GyroRangeKnownNeedsARange) {

@@ -64,16 +64,20 @@ TrackProfile track_profile(const BodySeries& b, double from, double to) {
   const double r_rim = zone_rule::kRimRadius * b.mill_radius;
   TrackProfile p;
   double sx = 0, sy = 0;
-  std::vector<double> rim;
+  std::vector<double> rim, radius;
   for_each_difference(b, from, to, [&](const Vec3& x, const Vec3&) {
     ++p.samples;
     sx += x.x();
     sy += x.y();
-    if (std::hypot(x.x(), x.y()) >= r_rim) rim.push_back(polar_angle_deg(x.x(), x.y()));
+    const double r = std::hypot(x.x(), x.y());
+    radius.push_back(r);
+    if (r >= r_rim) rim.push_back(polar_angle_deg(x.x(), x.y()));
   });
   p.x_mean = p.samples ? sx / p.samples : kNaN;
   p.y_mean = p.samples ? sy / p.samples : kNaN;
   p.rim_samples = rim.size();
+  std::sort(radius.begin(), radius.end());
+  p.r_outer = radius.empty() ? kNaN : stats::quantile_sorted(radius, zone_rule::kOuterRadiusQuantile);
   if (!rim.empty()) {
     std::sort(rim.begin(), rim.end());
     p.toe_deg = stats::quantile_sorted(rim, zone_rule::kToeQuantile);
@@ -95,16 +99,19 @@ nlohmann::json to_json(const TrackZones& z) {
 }
 
 nlohmann::json to_json(const TrackProfile& p) {
-  char def[300];
+  char def[400];
   std::snprintf(def, sizeof def,
                 "theta = atan2(x, -y) in degrees over the zones' track samples with r >= %g R: toe_deg its %gth "
-                "percentile, shoulder_deg its %gth (type 7); x_mean_m, y_mean_m the centroid of all the samples",
-                zone_rule::kRimRadius, 100 * zone_rule::kToeQuantile, 100 * zone_rule::kShoulderQuantile);
+                "percentile, shoulder_deg its %gth (type 7); x_mean_m, y_mean_m the centroid of all the samples; "
+                "r_outer_m the %gth percentile of r = |(x, y)| over all the samples",
+                zone_rule::kRimRadius, 100 * zone_rule::kToeQuantile, 100 * zone_rule::kShoulderQuantile,
+                100 * zone_rule::kOuterRadiusQuantile);
   nlohmann::json j = {{"definition", def},
                       {"samples", p.samples},
                       {"rim_samples", p.rim_samples},
                       {"x_mean_m", p.x_mean},
-                      {"y_mean_m", p.y_mean}};
+                      {"y_mean_m", p.y_mean},
+                      {"r_outer_m", p.r_outer}};
   j["toe_deg"] = p.toe_deg ? nlohmann::json(*p.toe_deg) : nlohmann::json(nullptr);
   j["shoulder_deg"] = p.shoulder_deg ? nlohmann::json(*p.shoulder_deg) : nlohmann::json(nullptr);
   return j;

@@ -32,6 +32,12 @@ inline constexpr double kRimRadius = 0.6;  // times R
 // Percentiles rather than the extremes: a single far sample (a cataracting throw, a
 // tracker outlier) does not move them.
 inline constexpr double kToeQuantile = 0.05, kShoulderQuantile = 0.95;
+// The track's outer radius: a body lying on the shell between lifters has its centre
+// at R minus its own radius (less the contact's overlap), and that is where the track
+// spends its outermost few percent, so this percentile sees the body's size. The 95th
+// rather than the largest: the body rides on the shell for 10 to 35 % of a lab-2d
+// record, and a lone throw against the shell or a tracker outlier reaches further.
+inline constexpr double kOuterRadiusQuantile = 0.95;
 }  // namespace zone_rule
 
 struct TrackZones {
@@ -43,6 +49,7 @@ struct TrackProfile {
   std::size_t samples = 0, rim_samples = 0;     // all, and those with r >= kRimRadius R
   std::optional<double> toe_deg, shoulder_deg;  // none without rim samples
   double x_mean = 0, y_mean = 0;                // m, centroid of the samples (NaN with none)
+  double r_outer = 0;                           // m, kOuterRadiusQuantile of |x| over the samples (NaN with none)
 };
 
 // Both use the track samples k with t_k and t_{k+1} in [from, to], the samples E_k
