@@ -147,16 +147,16 @@ TEST(TrackProfile, PercentilesOfTheRimAngles) {
   EXPECT_TRUE(to_json(e)["shoulder_deg"].is_null());
 }
 
-TEST(TrackProfile, OuterRadiusIsThe95thPercentileOfTheRadius) {
+TEST(TrackProfile, OuterRadiusIsThe99thPercentileOfTheRadius) {
   BodySeries b = mill_body();
   // 21 samples at r = 0, 0.01, ..., 0.20 m, at angles that do not matter; type 7:
-  // h = 20 * 0.95 = 19 -> 0.19 m. The last sample has no forward difference.
+  // h = 20 * 0.99 = 19.8 -> 0.198 m. The last sample has no forward difference.
   for (int k = 0; k <= 20; ++k) add_track(b, at(0.01 * k, 37.0 * k));
   add_track(b, at(0.29, 0));
   const TrackProfile p = track_profile(b, 0, 1e300);
   EXPECT_EQ(p.samples, 21u);
-  EXPECT_NEAR(p.r_outer, 0.19, 1e-12);
-  EXPECT_NEAR(to_json(p)["r_outer_m"].get<double>(), 0.19, 1e-12);
+  EXPECT_NEAR(p.r_outer, 0.198, 1e-12);
+  EXPECT_NEAR(to_json(p)["r_outer_m"].get<double>(), 0.198, 1e-12);
 }
 
 void add_gyro(BodySeries& b, const Vec3& w) {
@@ -369,14 +369,15 @@ TEST(ExportLabFeatures, LabFolderMeasuresLikeTheRun) {
   EXPECT_EQ(bare["zones"], run["zones"]);
 }
 
-// The outer radius sees the body's size: a disk resting on the shell of a mill with no
-// other charge has its centre at R - d/2, pressed into the shell by its weight m g / k_n
-// (0.65 mm at lab-2d's 1e4 N/m; the second instrumented disk may lie on it: twice that).
-// Run at two diameters, each outer radius must sit in that band, and their difference
-// must be half the diameters' difference.
+// The outer radius sees the body's size: a disk on the shell of a mill with no other
+// charge has its centre at R - d/2, pressed into the shell by its weight, the second
+// instrumented disk and the lifters' knocks (m g / k_n alone is 0.65 mm at lab-2d's
+// 1e4 N/m; the 99th percentile sits 2 to 3 mm out). Run at two diameters, each outer
+// radius must lie beyond R - d/2 by less than 5 mm, and the overlap being the same
+// for both, their difference must be half the diameters' difference.
 TEST(TrackProfile, OuterRadiusOfALoneDiskIsTheShellLessItsRadius) {
   test::TempDir d;
-  const double R = 0.762, m = 0.66223, kn = 1e4, sag = 2 * m * 9.81 / kn;
+  const double R = 0.762, sag = 0.005;
   double r_outer[2];
   const double dia[2] = {0.115, 0.125};
   for (int i = 0; i < 2; ++i) {

@@ -34,10 +34,12 @@ inline constexpr double kRimRadius = 0.6;  // times R
 inline constexpr double kToeQuantile = 0.05, kShoulderQuantile = 0.95;
 // The track's outer radius: a body lying on the shell between lifters has its centre
 // at R minus its own radius (less the contact's overlap), and that is where the track
-// spends its outermost few percent, so this percentile sees the body's size. The 95th
-// rather than the largest: the body rides on the shell for 10 to 35 % of a lab-2d
-// record, and a lone throw against the shell or a tracker outlier reaches further.
-inline constexpr double kOuterRadiusQuantile = 0.95;
+// spends its outermost percent, so this percentile sees the body's size. The 99th: on
+// lab-2d a disk can ride a layer in (0.1 m further in) for most of a minute and
+// touch the shell for 2 % of it, which takes the 95th down to that layer (2 base seeds
+// of 30 at 60 s) but not the 99th; and not the largest, which one throw against the
+// shell or a tracker outlier sets.
+inline constexpr double kOuterRadiusQuantile = 0.99;
 }  // namespace zone_rule
 
 struct TrackZones {
