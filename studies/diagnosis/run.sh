@@ -12,9 +12,12 @@ cd "$(dirname "$0")/../.."
 M="${MILLSIM:-build/millsim}"
 O=studies/diagnosis/out
 mkdir -p "$O"
-"$M" diagnose-blind --scene scenes/lab-2d-generated.toml --cases 36 --seed 1 --p-none 0.2 --lab-duration 300 \
+# The fresh draw of 2026-12-24, after the track's outer radius joined the measurands
+# (seed 3: cases that never informed the method), then seed 2's cases again on its
+# library (the draw of 2026-12-22, before and after the new measurand). Seed 1's
+# cases are the ones the method was developed on (docs/diagnosis.md).
+"$M" diagnose-blind --scene scenes/lab-2d-generated.toml --cases 36 --seed 3 --p-none 0.2 --lab-duration 300 \
     --out "$O/blind2d" -j2 --confirm-seeds 2
-# A fresh draw on the same library: 36 cases that never informed the method (17 min of labs).
 "$M" diagnose-blind --scene scenes/lab-2d-generated.toml --cases 36 --seed 2 --p-none 0.2 --lab-duration 300 \
     --out "$O/blind2d-s2" --library "$O/blind2d/library" -j2 --confirm-seeds 2
 "$M" diagnose data/thesis/thesis-data.json#in_situ_2d --scene scenes/lab-2d-generated.toml \
