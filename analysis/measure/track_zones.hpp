@@ -33,7 +33,7 @@ inline constexpr double kRimRadius = 0.6;  // times R
 // tracker outlier) does not move them.
 inline constexpr double kToeQuantile = 0.05, kShoulderQuantile = 0.95;
 // The track's outer radius: a body lying on the shell between lifters has its centre
-// at R minus its own radius (less the contact's overlap), and that is where the track
+// at R minus its own radius (plus the contact's overlap), and that is where the track
 // spends its outermost percent, so this percentile sees the body's size. The 99th: on
 // lab-2d a disk can ride a layer in (0.1 m further in) for most of a minute and
 // touch the shell for 2 % of it, which takes the 95th down to that layer (2 base seeds
