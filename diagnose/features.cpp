@@ -31,8 +31,12 @@ std::vector<Feature> features(const nlohmann::json& m) {
   if (m.contains("zones") && m["zones"].contains("fractions"))
     for (const auto& [k, v] : m["zones"]["fractions"].items())
       if (v.is_number()) add("zones." + k, "zones", v.get<double>());
+  // Not track_profile's r_outer_m: a disk that rides a layer in for a whole minute (3 of
+  // 484 lab-2d library runs, and lab pieces alike) gives it a tail that a Gaussian noise
+  // model cannot hold; weighed by it, it cost the blind check a case and gained none
+  // (docs/diagnosis.md, lab-2d with the track's outer radius).
   if (m.contains("track_profile"))
-    for (const char* k : {"toe_deg", "shoulder_deg", "x_mean_m", "y_mean_m", "r_outer_m"})
+    for (const char* k : {"toe_deg", "shoulder_deg", "x_mean_m", "y_mean_m"})
       if (number(m["track_profile"], k)) add(std::string("track.") + k, "track", m["track_profile"][k].get<double>());
   if (m.contains("gyro_clip") && number(m["gyro_clip"], "fraction_any_axis"))
     add("gyro.clip_fraction", "gyro", m["gyro_clip"]["fraction_any_axis"].get<double>());
