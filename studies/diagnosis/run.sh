@@ -12,10 +12,10 @@ cd "$(dirname "$0")/../.."
 M="${MILLSIM:-build/millsim}"
 O=studies/diagnosis/out
 mkdir -p "$O"
-# The fresh draw of 2026-12-24, after the track's outer radius joined the measurands
-# (seed 3: cases that never informed the method), then seed 2's cases again on its
-# library (the draw of 2026-12-22, before and after the new measurand). Seed 1's
-# cases are the ones the method was developed on (docs/diagnosis.md).
+# The fresh draw of 2026-12-24 (seed 3: cases that never informed the method), then
+# seed 2's cases (the draw of 2026-12-22) on its library. Seed 1's cases are the ones
+# the method was developed on (docs/diagnosis.md). The docs' rows "with r_outer_m" came
+# from a build whose diagnose/features.cpp also read track_profile's r_outer_m.
 "$M" diagnose-blind --scene scenes/lab-2d-generated.toml --cases 36 --seed 3 --p-none 0.2 --lab-duration 300 \
     --out "$O/blind2d" -j2 --confirm-seeds 2
 "$M" diagnose-blind --scene scenes/lab-2d-generated.toml --cases 36 --seed 2 --p-none 0.2 --lab-duration 300 \
