@@ -34,7 +34,8 @@ std::vector<Feature> features(const nlohmann::json& m) {
   // Not track_profile's r_outer_m: a disk that rides a layer in for a whole minute (3 of
   // 484 lab-2d library runs, and lab pieces alike) gives it a tail that a Gaussian noise
   // model cannot hold; weighed by it, it cost the blind check a case and gained none
-  // (docs/diagnosis.md, lab-2d with the track's outer radius).
+  // (docs/diagnosis.md, lab-2d: the track's outer radius tried). The cure is a noise
+  // model robust to such regime outliers, not this list.
   if (m.contains("track_profile"))
     for (const char* k : {"toe_deg", "shoulder_deg", "x_mean_m", "y_mean_m"})
       if (number(m["track_profile"], k)) add(std::string("track.") + k, "track", m["track_profile"][k].get<double>());

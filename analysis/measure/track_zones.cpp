@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "stats/distributions.hpp"
@@ -76,8 +77,7 @@ TrackProfile track_profile(const BodySeries& b, double from, double to) {
   p.x_mean = p.samples ? sx / p.samples : kNaN;
   p.y_mean = p.samples ? sy / p.samples : kNaN;
   p.rim_samples = rim.size();
-  std::sort(radius.begin(), radius.end());
-  p.r_outer = radius.empty() ? kNaN : stats::quantile_sorted(radius, zone_rule::kOuterRadiusQuantile);
+  p.r_outer = radius.empty() ? kNaN : stats::quantile(std::move(radius), zone_rule::kOuterRadiusQuantile);
   if (!rim.empty()) {
     std::sort(rim.begin(), rim.end());
     p.toe_deg = stats::quantile_sorted(rim, zone_rule::kToeQuantile);

@@ -2,11 +2,13 @@
 # The diagnosis's measured cases (docs/diagnosis.md, results): the 2D blind check, the
 # thesis's 2D table (against the CORSim parameters and against the calibrated point),
 # the 3D blind check on the slice and the LIGGGHTS cases against its library.
-# Outputs under studies/diagnosis/out/ (not kept in git). About 5 h on 2 cores: the 2D
-# blind check 63 min (its 324-run library 30 min, 16 long runs 6.5 min, 36 labs 17 min,
-# the diagnoses 9 min), seed 2's cases on its library about 27 min; the calibrated point's 181-run library 40 min; the 3D blind check
-# about 2 h 20 min (136-run library 65 min, 6 long runs of 63 s 8 min, 30 labs of 63 s
-# 42 min, the diagnoses with two confirmation runs each 22 min); the three LIGGGHTS labs of 39 s about 20 min.
+# Outputs under studies/diagnosis/out/ (not kept in git). About 5 h on 2 cores:
+# - the 2D blind check 63 min (its 324-run library 30 min, 16 long runs 6.5 min, 36 labs
+#   17 min, the diagnoses 9 min); seed 2's cases on its library about 27 min;
+# - the calibrated point's 181-run library 40 min;
+# - the 3D blind check about 2 h 20 min (136-run library 65 min, 6 long runs of 63 s
+#   8 min, 30 labs of 63 s 42 min, the diagnoses with two confirmation runs each 22 min);
+# - the three LIGGGHTS labs of 39 s about 20 min.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 M="${MILLSIM:-build/millsim}"
