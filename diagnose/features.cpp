@@ -31,13 +31,11 @@ std::vector<Feature> features(const nlohmann::json& m) {
   if (m.contains("zones") && m["zones"].contains("fractions"))
     for (const auto& [k, v] : m["zones"]["fractions"].items())
       if (v.is_number()) add("zones." + k, "zones", v.get<double>());
-  // Not track_profile's r_outer_m: a disk that rides a layer in for a whole minute (3 of
-  // 484 lab-2d library runs, and lab pieces alike) gives it a tail that a Gaussian noise
-  // model cannot hold; weighed by it, it cost the blind check a case and gained none
-  // (docs/diagnosis.md, lab-2d: the track's outer radius tried). The cure is a noise
-  // model robust to such regime outliers, not this list.
+  // track_profile's r_outer_m sees the body's size, which no energy does. A disk that
+  // rides a layer in for a whole minute gives it a tail far from Gaussian; the library
+  // clip and the piece rule (robust.hpp) keep that tail out of the noise and the level.
   if (m.contains("track_profile"))
-    for (const char* k : {"toe_deg", "shoulder_deg", "x_mean_m", "y_mean_m"})
+    for (const char* k : {"toe_deg", "shoulder_deg", "x_mean_m", "y_mean_m", "r_outer_m"})
       if (number(m["track_profile"], k)) add(std::string("track.") + k, "track", m["track_profile"][k].get<double>());
   if (m.contains("gyro_clip") && number(m["gyro_clip"], "fraction_any_axis"))
     add("gyro.clip_fraction", "gyro", m["gyro_clip"]["fraction_any_axis"].get<double>());
@@ -90,7 +88,29 @@ void add_pieces(nlohmann::json& m, const std::vector<nlohmann::json>& pieces, do
   nlohmann::json means = nlohmann::json::object();
   for (const auto& [k, v] : sum)
     if (n[k] == static_cast<int>(pieces.size())) means[k] = v / n[k];
-  m["pieces"] = {{"length_s", length}, {"count", static_cast<int>(pieces.size())}, {"from_s", from}, {"features", means}};
+  nlohmann::json each = nlohmann::json::array();
+  for (const auto& p : pieces) {
+    nlohmann::json e = nlohmann::json::object();
+    for (const auto& f : features(p))
+      if (means.contains(f.name)) e[f.name] = f.value;
+    each.push_back(e);
+  }
+  m["pieces"] = {{"length_s", length}, {"count", static_cast<int>(pieces.size())}, {"from_s", from}, {"features", means},
+                 {"per_piece", each}};
+}
+
+std::vector<std::map<std::string, double>> per_piece(const nlohmann::json& m) {
+  std::vector<std::map<std::string, double>> out;
+  if (!m.contains("pieces") || !m["pieces"].contains("per_piece") || !m["pieces"].contains("features")) return out;
+  for (const auto& p : m["pieces"]["per_piece"]) {
+    std::map<std::string, double> f;
+    for (const auto& [k, v] : m["pieces"]["features"].items()) {
+      if (!p.contains(k) || !p[k].is_number()) return {};  // a piece without a measurand the means hold: not from add_pieces
+      f[k] = p[k].get<double>();
+    }
+    out.push_back(std::move(f));
+  }
+  return out;
 }
 
 double window_length(const nlohmann::json& m) {

@@ -36,7 +36,12 @@ double window_length(const nlohmann::json& measure);
 // depend on its length (a spectrum line's amplitude carries the broadband noise
 // under it, an sd of a correlated series is biased low), so a 300 s record set
 // against 60 s runs would show gaps that are only the difference in length. Adds
-// "pieces" to `measure`: {length_s, count, from_s, features: {name: mean}}.
+// "pieces" to `measure`: {length_s, count, from_s, features: {name: mean},
+// per_piece: [{name: value}]}. diagnose takes the means again under the piece rule
+// (robust.hpp); the plain means stay for a reader.
 void add_pieces(nlohmann::json& measure, const std::vector<nlohmann::json>& piece_measures, double from, double length);
+
+// Each piece's measurands, those the means hold; empty for a record not in pieces.
+std::vector<std::map<std::string, double>> per_piece(const nlohmann::json& measure);
 
 }  // namespace millsim::diagnose

@@ -247,6 +247,25 @@ void write_report(const std::string& out, const nlohmann::json& rep, const nlohm
       h << (k ? ", " : "") << esc(slow[k].second) << " " << num(slow[k].first, "%.2f");
     h << ".";
   }
+  if (rep.contains("outliers")) {
+    // A run or a piece in another regime (docs/diagnosis.md, Regime outliers): a reader
+    // should see that the noise and the lab's level were taken without it.
+    const auto& o = rep["outliers"];
+    int lib = 0;
+    for (const auto& [k, v] : o["library_values_replaced"].items()) lib += v.get<int>();
+    h << " Regime outliers taken out: " << lib << " library value" << (lib == 1 ? "" : "s");
+    if (lib) {
+      h << " (";
+      bool first = true;
+      for (const auto& [k, v] : o["library_values_replaced"].items()) h << (first ? "" : ", ") << esc(k) << " " << v, first = false;
+      h << ")";
+    }
+    h << "; lab pieces left out: ";
+    if (o["lab_pieces_left_out"].empty()) h << "none";
+    bool first = true;
+    for (const auto& [k, v] : o["lab_pieces_left_out"].items()) h << (first ? "" : ", ") << esc(k) << " " << esc(v.dump()), first = false;
+    h << ".";
+  }
   h << "</p><p>Significant (Holm, 5 % family-wise): " << rep["failing_base"] << " of "
     << rep["gaps"].size() << ".</p><table id=\"gaps\"><tr><th class=\"l\">measurand</th><th>lab</th><th>base</th><th>gap</th>"
        "<th>95 % interval</th><th>z</th><th>p</th></tr>\n";

@@ -60,6 +60,7 @@ SlowNoise build_slow_noise(const sweep::World& w, const std::string& scene, cons
     }
     out.pieces = c.at("pieces").get<int>();
     out.runs.push_back(c.at("features").get<std::map<std::string, double>>());
+    if (c.contains("per_piece")) out.per_piece.push_back(c["per_piece"].get<std::vector<std::map<std::string, double>>>());
   }
   return out;
 }
