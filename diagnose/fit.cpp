@@ -99,7 +99,7 @@ Groups library_groups(const std::vector<LibraryRun>& runs, const EffectsFile& fx
     if (std::isfinite(w)) g.windows.push_back(w);
   }
   if (g.base < 0) throw InputError("the library holds no finished base-scene run");
-  g.replaced = reject_library_outliers(g);
+  g.outliers = drop_library_outliers(g);
   return g;
 }
 
@@ -328,42 +328,33 @@ LabData lab_data(const nlohmann::json& m, const std::string& source, const Noise
   L.y.resize(F);
   for (int a = 0; a < F; ++a) L.y[a] = f.at(L.names[a]);
   const double w = window_length(m);
-  // A record in pieces: each measurand's mean over the pieces the piece rule keeps.
-  // Two means over different pieces share only their common pieces' noise:
-  // cov = S |A n B| / (|A| |B|), against S / N over all N.
-  Eigen::MatrixXd overlap = Eigen::MatrixXd::Ones(F, F);
+  // A record in pieces: the means over the pieces not in another regime (robust.hpp),
+  // whose noise is then that of fewer pieces.
+  double kept_share = 1;
   const std::vector<std::map<std::string, double>> per = per_piece(m);
   if (!per.empty() && std::isfinite(library_window) && library_window > 0) {
     const double piece = m["pieces"]["length_s"].get<double>();
-    const double n_all = static_cast<double>(per.size());
-    std::vector<std::vector<int>> used(F);
-    for (int a = 0; a < F; ++a) {
-      std::vector<double> v;
-      for (const auto& p : per) v.push_back(p.at(L.names[a]));
-      const PieceMean pm = piece_mean(v, nm.sd[idx[a]] * std::sqrt(library_window / piece));
-      L.y[a] = pm.value;
-      used[a] = pm.used;
-      if (pm.used.size() < per.size()) {
-        std::vector<int>& out = L.pieces_left_out[L.names[a]];
-        for (int i = 0; i < static_cast<int>(per.size()); ++i)
-          if (!std::binary_search(pm.used.begin(), pm.used.end(), i)) out.push_back(i);
+    const std::vector<int> kept = regime_pieces(per, nm, std::sqrt(library_window / piece));
+    for (int i = 0, k = 0; i < static_cast<int>(per.size()); ++i)
+      if (k < static_cast<int>(kept.size()) && kept[k] == i) ++k;
+      else L.pieces_left_out.push_back(i);
+    if (!L.pieces_left_out.empty())
+      for (int a = 0; a < F; ++a) {
+        double sum = 0;
+        for (int i : kept) sum += per[i].at(L.names[a]);
+        L.y[a] = sum / static_cast<double>(kept.size());
       }
-    }
-    for (int a = 0; a < F; ++a)
-      for (int b = 0; b < F; ++b) {
-        std::vector<int> both;
-        std::set_intersection(used[a].begin(), used[a].end(), used[b].begin(), used[b].end(), std::back_inserter(both));
-        overlap(a, b) = n_all * static_cast<double>(both.size()) / static_cast<double>(used[a].size() * used[b].size());
-      }
+    kept_share = static_cast<double>(kept.size()) / static_cast<double>(per.size());
   }
   L.cov = Eigen::MatrixXd::Zero(F, F);
   L.slow = Eigen::VectorXd::Zero(F);
   if (std::isfinite(w) && w > 0 && std::isfinite(library_window)) {
     // A record is one realisation of the process: its scatter is the seeds' scatter,
-    // smaller in proportion to a longer window (means of correlated series).
-    const double ratio = library_window / w;
+    // smaller in proportion to a longer window (means of correlated series), the window
+    // being the pieces kept.
+    const double ratio = library_window / (w * kept_share);
     for (int a = 0; a < F; ++a)
-      for (int b = 0; b < F; ++b) L.cov(a, b) = ratio * overlap(a, b) * nm.cov(idx[a], idx[b]);
+      for (int b = 0; b < F; ++b) L.cov(a, b) = ratio * nm.cov(idx[a], idx[b]);
     L.noise_from = "the library's seed-to-seed covariance, scaled by the window lengths";
     // What a longer record does not average away: (S - b) / m + b = S / m + (1 - 1 / m) b.
     if (slow && !slow->empty() && ratio < 1) {
@@ -508,8 +499,7 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
   for (const auto& f : features(lab_measure))
     if (std::find(names.begin(), names.end(), f.name) != names.end()) ordered.push_back(f.name);
   d.noise = noise_model(g, ordered);
-  for (const auto& n : d.noise.names)
-    if (auto it = g.replaced.find(n); it != g.replaced.end()) d.library_replaced[n] = it->second;
+  d.library_outliers = g.outliers;
   // The long runs' means under the same piece rule as the lab's (robust.hpp).
   const SlowNoise slow_ruled = slow_in ? under_piece_rule(*slow_in, d.noise) : SlowNoise{};
   const SlowNoise* slow = slow_in ? &slow_ruled : nullptr;
@@ -649,24 +639,31 @@ Diagnosis diagnose(const Groups& g, const EffectsFile& fx, const nlohmann::json&
 }
 
 std::vector<Gap> gaps_against(const LabData& lab, const NoiseModel& nm, const std::vector<nlohmann::json>& runs,
-                              double alpha, const Eigen::VectorXd* expected, std::map<std::string, std::vector<int>>* left_out) {
+                              double alpha, const Eigen::VectorXd* expected, std::vector<int>* left_out) {
   std::vector<Gap> out;
   if (runs.empty()) return out;
   std::vector<std::map<std::string, double>> f;
   for (const auto& r : runs) f.push_back(feature_map(r));
+  // Two confirmation runs have no median to judge by; the fitted model's expectation
+  // stands in for it.
+  std::vector<int> used;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    bool in = true;
+    for (std::size_t a = 0; expected && a < lab.names.size(); ++a) {
+      const int j = static_cast<int>(std::find(nm.names.begin(), nm.names.end(), lab.names[a]) - nm.names.begin());
+      in = in && std::abs(f[i].at(lab.names[a]) - (*expected)[static_cast<int>(a)]) <= kPieceReject * nm.sd[j];
+    }
+    if (in) used.push_back(static_cast<int>(i));
+  }
+  if (used.empty())
+    for (std::size_t i = 0; i < f.size(); ++i) used.push_back(static_cast<int>(i));
+  if (left_out)
+    for (int i = 0, k = 0; i < static_cast<int>(f.size()); ++i)
+      if (k < static_cast<int>(used.size()) && used[k] == i) ++k;
+      else left_out->push_back(i);
   for (std::size_t a = 0; a < lab.names.size(); ++a) {
     const std::string& n = lab.names[a];
     const int j = static_cast<int>(std::find(nm.names.begin(), nm.names.end(), n) - nm.names.begin());
-    // Two confirmation runs have no median to judge by; the fitted model's expectation
-    // stands in for it.
-    std::vector<int> used;
-    for (std::size_t i = 0; i < f.size(); ++i)
-      if (!expected || std::abs(f[i].at(n) - (*expected)[static_cast<int>(a)]) <= kPieceReject * nm.sd[j]) used.push_back(static_cast<int>(i));
-    if (used.empty())
-      for (std::size_t i = 0; i < f.size(); ++i) used.push_back(static_cast<int>(i));
-    if (left_out && used.size() < f.size())
-      for (std::size_t i = 0; i < f.size(); ++i)
-        if (std::find(used.begin(), used.end(), static_cast<int>(i)) == used.end()) (*left_out)[n].push_back(static_cast<int>(i));
     double m = 0;
     for (int i : used) m += f[i].at(n);
     m /= static_cast<double>(used.size());
@@ -699,7 +696,9 @@ nlohmann::json to_json(const Diagnosis& d) {
   j["pairs_tried"] = d.pairs_tried;
   j["window_ratio_library_to_lab"] = std::isfinite(d.window_ratio) ? nlohmann::json(d.window_ratio) : nlohmann::json();
   j["slow_noise"] = d.slow;
-  j["outliers"] = {{"library_values_replaced", d.library_replaced}, {"lab_pieces_left_out", d.lab.pieces_left_out}};
+  j["outliers"] = {{"library_runs_left_out", d.library_outliers.runs},
+                   {"library_runs_beyond_the_line_by_measurand", d.library_outliers.by_measurand},
+                   {"lab_pieces_left_out", d.lab.pieces_left_out}};
   j["lab_noise_from"] = d.lab.noise_from;
   j["noise"] = {{"dof", d.noise.dof},
                 {"shrinkage", d.noise.shrinkage},

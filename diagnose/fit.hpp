@@ -12,6 +12,7 @@
 
 #include "diagnose/effects.hpp"
 #include "diagnose/library.hpp"
+#include "diagnose/robust.hpp"
 
 namespace millsim::diagnose {
 
@@ -78,8 +79,8 @@ struct LabData {
   Eigen::MatrixXd cov;             // its own sampling noise
   std::string noise_from;          // "library, scaled by window length" | "its own intervals"
   Eigen::VectorXd slow;            // the slow part b added (zeros without long runs)
-  // A record in pieces: per measurand, the pieces its mean leaves out (robust.hpp).
-  std::map<std::string, std::vector<int>> pieces_left_out;
+  // A record in pieces: the pieces its means leave out (robust.hpp, regime_pieces).
+  std::vector<int> pieces_left_out;
 };
 
 struct ModelFit {
@@ -122,7 +123,7 @@ struct Diagnosis {
   // the base's short runs (z), which a drift after the library's window would show.
   nlohmann::json slow;
   double window_ratio = 1;
-  std::map<std::string, int> library_replaced;  // Groups::replaced, on the measurands the fit used
+  LibraryOutliers library_outliers;  // Groups::outliers
   LabData lab;  // the lab's features and noise as the fit used them
 };
 
@@ -134,7 +135,7 @@ struct Groups {
   std::vector<double> windows;
   double window() const;  // the library runs' median window (s); NaN without one
   int base = -1;
-  std::map<std::string, int> replaced;  // per measurand, the regime outliers reject_library_outliers replaced
+  LibraryOutliers outliers;  // the regime outliers drop_library_outliers took out
 };
 Groups library_groups(const std::vector<LibraryRun>& runs, const EffectsFile& fx);
 
@@ -167,12 +168,10 @@ nlohmann::json to_json(const Diagnosis& d);
 
 // Gaps of the lab against a set of runs (confirmation): the same noise model. With
 // `expected` (the fitted model's prediction on the lab's measurands), a run in another
-// regime is left out of a measurand's mean: beyond kPieceReject one-run sd of what the
-// model expects, unless every run is (robust.hpp). `left_out`: per measurand, the runs
-// left out.
+// regime is left out: one with any measurand beyond kPieceReject one-run sd of what the
+// model expects, unless every run is (robust.hpp). `left_out`: the runs left out.
 std::vector<Gap> gaps_against(const LabData& lab, const NoiseModel& nm, const std::vector<nlohmann::json>& runs,
-                              double alpha, const Eigen::VectorXd* expected = nullptr,
-                              std::map<std::string, std::vector<int>>* left_out = nullptr);
+                              double alpha, const Eigen::VectorXd* expected = nullptr, std::vector<int>* left_out = nullptr);
 int failing(const std::vector<Gap>& g);
 
 }  // namespace millsim::diagnose

@@ -140,7 +140,7 @@ nlohmann::json diagnose_lab(Library& lib, const std::string& lab_spec, const std
     conf["strengths"] = s.strengths;
     conf["seeds"] = seeds;
     conf["runs_done"] = best_runs.size();
-    std::map<std::string, std::vector<int>> left_out;
+    std::vector<int> left_out;
     const std::vector<Gap> after = gaps_against(L, d.noise, best_runs, o.fit.alpha, &top->prediction, &left_out);
     conf["runs_left_out"] = left_out;
     const std::vector<int> order_after = model_orders(lab, best_runs);

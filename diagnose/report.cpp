@@ -251,19 +251,16 @@ void write_report(const std::string& out, const nlohmann::json& rep, const nlohm
     // A run or a piece in another regime (docs/diagnosis.md, Regime outliers): a reader
     // should see that the noise and the lab's level were taken without it.
     const auto& o = rep["outliers"];
-    int lib = 0;
-    for (const auto& [k, v] : o["library_values_replaced"].items()) lib += v.get<int>();
-    h << " Regime outliers taken out: " << lib << " library value" << (lib == 1 ? "" : "s");
+    const int lib = o["library_runs_left_out"].get<int>();
+    h << " Regime outliers left out: " << lib << " library run" << (lib == 1 ? "" : "s");
     if (lib) {
-      h << " (";
+      h << " (beyond the line on ";
       bool first = true;
-      for (const auto& [k, v] : o["library_values_replaced"].items()) h << (first ? "" : ", ") << esc(k) << " " << v, first = false;
+      for (const auto& [k, v] : o["library_runs_beyond_the_line_by_measurand"].items())
+        h << (first ? "" : ", ") << esc(k) << " " << v, first = false;
       h << ")";
     }
-    h << "; lab pieces left out: ";
-    if (o["lab_pieces_left_out"].empty()) h << "none";
-    bool first = true;
-    for (const auto& [k, v] : o["lab_pieces_left_out"].items()) h << (first ? "" : ", ") << esc(k) << " " << esc(v.dump()), first = false;
+    h << "; lab pieces " << (o["lab_pieces_left_out"].empty() ? std::string("none") : esc(o["lab_pieces_left_out"].dump()));
     h << ".";
   }
   h << "</p><p>Significant (Holm, 5 % family-wise): " << rep["failing_base"] << " of "

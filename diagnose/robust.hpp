@@ -1,9 +1,11 @@
 #pragma once
 // Regime outliers (docs/diagnosis.md, Regime outliers). A lab-2d disk can ride a layer
-// in for a whole minute: 3 of 484 library runs did, and so do lab pieces. Its track's
-// outer radius then lies 100 seed sd from the others, and a Gaussian noise model fed
-// that tail grows an sd eleven times the rest's. Two rules keep such a run or piece
-// from setting the noise or a lab's level, and leave Gaussian scatter alone.
+// in for a whole minute: 3 of 484 library runs did, and so do lab pieces and
+// confirmation runs. Its track's outer radius then lies about 120 seed sd from the
+// other runs', its shoulder angle and power skewness move too, and a Gaussian noise
+// model fed that run grows an sd eleven times the rest's. Such a run or piece is in
+// another regime as a whole: these rules leave it out whole, and leave Gaussian
+// scatter, and merely heavy tails, as they are.
 #include <map>
 #include <string>
 #include <vector>
@@ -14,38 +16,39 @@ struct Groups;
 struct NoiseModel;
 struct SlowNoise;
 
-// A library run's measurand beyond kLibraryReject robust sd of its setting's median
-// is in another regime: it takes the setting's median instead, so that it moves
-// neither the setting's mean nor the pooled scatter. The robust sd is 1.4826 times
-// the median absolute deviation of every run from its setting's median (settings of 3
-// or more seeds); a run's own median pulls it in, and at 5 seeds a setting it reads
-// 0.75 sd (simulated). So 10 of them are 7.5 sd: no Gaussian run reaches it, while the
-// lab-2d disk a layer in lies 120 sd out. Measurands with merely heavy tails (E_r.sd,
-// E_k.q10: 5 to 8 robust sd at most in 484 runs) are left as they are; a tighter rule
-// (6 robust sd, values clipped there) cut their noise and cost the blind check two
-// right diagnoses (docs/diagnosis.md, Regime outliers).
+// A library run with any measurand beyond kLibraryReject robust sd of its setting's
+// median leaves its setting. The robust sd is 1.4826 times the median absolute
+// deviation of every run from its setting's median (settings of 3 or more seeds); a
+// run's own median pulls it in, and at 5 seeds a setting it reads 0.75 sd (simulated).
+// So 10 of them are 7.5 sd: no Gaussian run reaches it, while the lab-2d disk a layer
+// in lies 120 sd out. The heaviest ordinary tails in lab-2d's library (E_r.sd, E_k.q10,
+// the torque shares) reach 5 to 8 robust sd in 484 runs, the power's skewness once 11.6.
+// A tighter rule (values clipped at 6 robust sd, pieces left out beyond 4 sd) cut those
+// measurands' noise and cost the blind check two right diagnoses.
 constexpr double kLibraryReject = 10;
 
-// A lab's or a long run's piece beyond kPieceReject one-piece seed sd of the pieces'
-// median is in another regime: it is left out of that measurand's mean. With 3 pieces
-// or fewer no piece is judged.
+// A piece (of a lab or a long run) with any measurand beyond kPieceReject one-piece
+// seed sd of the pieces' median is left out. With 3 pieces or fewer none is judged.
+// Confirmation runs, two by default, are judged against the fitted model's prediction
+// instead (gaps_against).
 constexpr double kPieceReject = 8;
 
-// Replaces g's regime outliers in place; returns, per measurand, how many it replaced
-// (none listed: none). A measurand whose MAD is 0 (most runs equal) is left alone.
-std::map<std::string, int> reject_library_outliers(Groups& g);
-
-struct PieceMean {
-  double value = 0;
-  std::vector<int> used;  // the pieces averaged, ascending
+struct LibraryOutliers {
+  int runs = 0;                             // runs left out
+  std::map<std::string, int> by_measurand;  // runs beyond the line on each measurand
 };
-// The mean of the pieces within kPieceReject * sd of their median. sd <= 0 or not
-// finite, or fewer than 4 pieces: the plain mean of all.
-PieceMean piece_mean(const std::vector<double>& pieces, double sd);
+// Takes the regime outliers out of g. Settings of fewer than 3 seeds are not judged, so
+// none is emptied; a measurand whose MAD is 0 (most runs equal) judges nothing.
+LibraryOutliers drop_library_outliers(Groups& g);
 
-// The long runs' piece means taken again under the piece rule, with the noise model's
-// sd as the one-piece sd (their pieces are the library's window long). A measurand
-// outside the noise model, or long runs without their pieces kept, stay as they are.
+// The pieces to keep, ascending: those with none of nm's measurands (where the pieces
+// have them) beyond kPieceReject * nm.sd * sd_scale of the pieces' median. sd_scale is
+// sqrt(library window / piece length), 1 when the pieces are the library's window.
+std::vector<int> regime_pieces(const std::vector<std::map<std::string, double>>& pieces, const NoiseModel& nm,
+                               double sd_scale = 1);
+
+// The long runs' piece means taken again over their regime_pieces (their pieces are the
+// library's window long). Long runs without their pieces kept stay as they are.
 SlowNoise under_piece_rule(const SlowNoise& slow, const NoiseModel& nm);
 
 }  // namespace millsim::diagnose
