@@ -22,7 +22,7 @@ struct SlowNoise;
 // run's own median pulls it in, and at 5 seeds a setting it reads 0.75 sd (simulated).
 // So 10 of them are 7.5 sd: no Gaussian run reaches it, while the lab-2d disk a layer
 // in lies 120 sd out. The heaviest ordinary tails in lab-2d's library (E_r.sd, E_k.q10,
-// the torque shares) reach 5 to 8 robust sd in 484 runs, the power's skewness once 11.6.
+// the torque shares) reach 5 to 8 robust sd in 484 runs.
 // A tighter rule (values clipped at 6 robust sd, pieces left out beyond 4 sd) cut those
 // measurands' noise and cost the blind check two right diagnoses.
 constexpr double kLibraryReject = 10;
