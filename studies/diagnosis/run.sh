@@ -8,7 +8,8 @@
 # - the calibrated point's 181-run library 40 min;
 # - the 3D blind check about 2 h 20 min (136-run library 65 min, 6 long runs of 63 s
 #   8 min, 30 labs of 63 s 42 min, the diagnoses with two confirmation runs each 22 min);
-# - the three LIGGGHTS labs of 39 s about 20 min.
+# - the four LIGGGHTS labs of 63 s about 20 min (LIGGGHTS alone about 4 min a case);
+# - the full lab-3d's five cases: TBD.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 M="${MILLSIM:-build/millsim}"
@@ -16,8 +17,8 @@ O=studies/diagnosis/out
 mkdir -p "$O"
 # The fresh draw of 2026-12-24 (seed 3: cases that never informed the method), then
 # seed 2's cases (the draw of 2026-12-22) on its library. Seed 1's cases are the ones
-# the method was developed on (docs/diagnosis.md). The docs' rows "with r_outer_m" came
-# from a build whose diagnose/features.cpp also read track_profile's r_outer_m.
+# the method was developed on (docs/diagnosis.md). The docs' rows without r_outer_m, or
+# without the regime-outlier rules, came from earlier builds (git log diagnose/).
 "$M" diagnose-blind --scene scenes/lab-2d-generated.toml --cases 36 --seed 3 --p-none 0.2 --lab-duration 300 \
     --out "$O/blind2d" -j2 --confirm-seeds 2
 "$M" diagnose-blind --scene scenes/lab-2d-generated.toml --cases 36 --seed 2 --p-none 0.2 --lab-duration 300 \
@@ -31,16 +32,18 @@ export MILLSIM="$M"
 # long runs that scenes/effects-lab-3d-slice.toml now asks for (about 2 h 20 min).
 "$M" diagnose-blind --scene scenes/lab-3d-slice.toml --cases 30 --seed 2 --p-none 0.2 --lab-duration 63 \
     --out "$O/blind3d" -j2 --confirm-seeds 2
-# 39 s driven: three of the library's 12 s windows from t = 3 s. The LIGGGHTS results in
-# docs/diagnosis.md were diagnosed against the earlier library (3 seeds, 12 base seeds,
-# six 27 s long runs: `git show 51d0fd7:scenes/effects-lab-3d-slice.toml`); against
-# this one they have not been rerun.
-export DRIVEN=39
-bash bench/peers/liggghts/lab_case.sh scenes/lab-3d-slice.toml "$O/lg-roll" "$O/lab-lg-roll" rolling 0.02
-bash bench/peers/liggghts/lab_case.sh scenes/lab-3d-slice.toml "$O/lg-wall" "$O/lab-lg-wall" endwall 0.1
-bash bench/peers/liggghts/lab_case.sh scenes/lab-3d-slice.toml "$O/lg-speed" "$O/lab-lg-speed" speed 66
-for c in roll wall speed; do
-  "$M" diagnose "$O/lab-lg-$c" --scene scenes/lab-3d-slice.toml --library "$O/blind3d/library" --out "$O/diag-lg-$c" -j2 \
+# The LIGGGHTS cases at the 63 s labs' length: 66 s driven, five of the library's 12 s
+# windows from t = 3 s, against the library above.
+export DRIVEN=66
+bash bench/peers/liggghts/lab_case.sh scenes/lab-3d-slice.toml "$O/lg66-roll" "$O/lab-lg66-roll" rolling 0.02
+bash bench/peers/liggghts/lab_case.sh scenes/lab-3d-slice.toml "$O/lg66-wall" "$O/lab-lg66-wall" endwall 0.1
+bash bench/peers/liggghts/lab_case.sh scenes/lab-3d-slice.toml "$O/lg66-speed" "$O/lab-lg66-speed" speed 66
+bash bench/peers/liggghts/lab_case.sh scenes/lab-3d-slice.toml "$O/lg66-base" "$O/lab-lg66-base" base
+for c in roll wall speed base; do
+  "$M" diagnose "$O/lab-lg66-$c" --scene scenes/lab-3d-slice.toml --library "$O/blind3d/library" --out "$O/diag-lg66-$c" -j2 \
       --confirm-seeds 2
 done
-/usr/bin/python3 studies/diagnosis/summarize.py "$O/blind2d" "$O/blind3d"
+# The full lab-3d (1,476 balls): five cases on a smaller library of its own.
+"$M" diagnose-blind --scene scenes/lab-3d.toml --effects scenes/effects-lab-3d-full.toml --cases 5 --seed 1 --p-none 0.2 \
+    --lab-duration 27 --out "$O/blind3d-full" -j2 --confirm-seeds 1
+/usr/bin/python3 studies/diagnosis/summarize.py "$O/blind2d" "$O/blind2d-s2" "$O/blind3d" "$O/blind3d-full"
