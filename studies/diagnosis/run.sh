@@ -9,7 +9,8 @@
 # - the 3D blind check about 2 h 20 min (136-run library 65 min, 6 long runs of 63 s
 #   8 min, 30 labs of 63 s 42 min, the diagnoses with two confirmation runs each 22 min);
 # - the four LIGGGHTS labs of 63 s about 20 min (LIGGGHTS alone about 4 min a case);
-# - the full lab-3d's five cases: TBD.
+# - the full lab-3d's five cases about 2 h shared with the jobs above (63-run library,
+#   86 s a run at its quietest, 195 s on average), about 1 h alone.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 M="${MILLSIM:-build/millsim}"
