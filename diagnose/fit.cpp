@@ -646,13 +646,13 @@ std::vector<Gap> gaps_against(const LabData& lab, const NoiseModel& nm, const st
   for (const auto& r : runs) f.push_back(feature_map(r));
   // Two confirmation runs have no median to judge by; the fitted model's expectation
   // stands in for it.
+  std::vector<int> at;  // lab measurand -> noise model index
+  for (const auto& n : lab.names) at.push_back(static_cast<int>(std::find(nm.names.begin(), nm.names.end(), n) - nm.names.begin()));
   std::vector<int> used;
   for (std::size_t i = 0; i < f.size(); ++i) {
     bool in = true;
-    for (std::size_t a = 0; expected && a < lab.names.size(); ++a) {
-      const int j = static_cast<int>(std::find(nm.names.begin(), nm.names.end(), lab.names[a]) - nm.names.begin());
-      in = in && std::abs(f[i].at(lab.names[a]) - (*expected)[static_cast<int>(a)]) <= kPieceReject * nm.sd[j];
-    }
+    for (std::size_t a = 0; expected && a < lab.names.size(); ++a)
+      in = in && std::abs(f[i].at(lab.names[a]) - (*expected)[static_cast<int>(a)]) <= kPieceReject * nm.sd[at[a]];
     if (in) used.push_back(static_cast<int>(i));
   }
   if (used.empty())
@@ -663,7 +663,7 @@ std::vector<Gap> gaps_against(const LabData& lab, const NoiseModel& nm, const st
       else left_out->push_back(i);
   for (std::size_t a = 0; a < lab.names.size(); ++a) {
     const std::string& n = lab.names[a];
-    const int j = static_cast<int>(std::find(nm.names.begin(), nm.names.end(), n) - nm.names.begin());
+    const int j = at[a];
     double m = 0;
     for (int i : used) m += f[i].at(n);
     m /= static_cast<double>(used.size());

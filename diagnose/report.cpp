@@ -256,8 +256,10 @@ void write_report(const std::string& out, const nlohmann::json& rep, const nlohm
     if (lib) {
       h << " (beyond the line on ";
       bool first = true;
-      for (const auto& [k, v] : o["library_runs_beyond_the_line_by_measurand"].items())
-        h << (first ? "" : ", ") << esc(k) << " " << v, first = false;
+      for (const auto& [k, v] : o["library_runs_beyond_the_line_by_measurand"].items()) {
+        h << (first ? "" : ", ") << esc(k) << " " << v;
+        first = false;
+      }
       h << ")";
     }
     h << "; lab pieces " << (o["lab_pieces_left_out"].empty() ? std::string("none") : esc(o["lab_pieces_left_out"].dump()));
