@@ -7,8 +7,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-# -ffp-contract=off keeps results bit-identical whatever the compiler fuses.
-set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+# -ffp-contract=off keeps results bit-identical whatever the compiler fuses. -O3 gives the
+# same bytes as -O2 (no reassociation without -ffast-math) and 6 to 25 % more particle-steps
+# per second (docs/performance.md, -O3).
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 include(cmake/sanitizers.cmake)
 include(cmake/pch.cmake)

@@ -657,10 +657,14 @@ std::vector<Gap> gaps_against(const LabData& lab, const NoiseModel& nm, const st
   }
   if (used.empty())
     for (std::size_t i = 0; i < f.size(); ++i) used.push_back(static_cast<int>(i));
-  if (left_out)
-    for (int i = 0, k = 0; i < static_cast<int>(f.size()); ++i)
-      if (k < static_cast<int>(used.size()) && used[k] == i) ++k;
-      else left_out->push_back(i);
+  if (left_out) {
+    for (int i = 0, k = 0; i < static_cast<int>(f.size()); ++i) {
+      if (k < static_cast<int>(used.size()) && used[k] == i)
+        ++k;
+      else
+        left_out->push_back(i);
+    }
+  }
   for (std::size_t a = 0; a < lab.names.size(); ++a) {
     const std::string& n = lab.names[a];
     const int j = at[a];

@@ -30,7 +30,9 @@ struct Crease {
   MillState s;
   Workspace ws;
   explicit Crease(double merge_deg)
-      : m(build(merge_deg)), s(state_at(m, {Vec3::Zero()})), ws(m) {}
+      : m(build(merge_deg)), s(state_at(m, {Vec3::Zero()})), ws(m) {
+    ws.keep_loads = true;  // the test reads each contact's loads
+  }
   static MillModel build(double merge_deg) {
     ModelSpec spec;
     spec.bodies = {sphere(0.05, 1.0)};

@@ -22,6 +22,7 @@ TEST(CylinderContact, LyingCylinderActsOnceAtTheMiddleOfItsLineContact) {
   // Lying with its axis (body y) along world z, resting on the floor, off the grid lines.
   MillState s = state_at(m, {Vec3(0.03, r - mass * g / 1e4, 0.07)});
   Workspace ws(m);
+  ws.keep_loads = true;
   double fy = 0, offset_max = 0, w_max = 0;
   int n = 0, multi = 0;
   while (s.time < 1.0) {
@@ -54,6 +55,7 @@ TEST(CylinderContact, TwoCylindersSideBySideGiveOneContactAlongTheNormal) {
   const double gap = 0.002;  // overlap 2 mm
   MillState s = state_at(m, {Vec3(-r + gap / 2, 0, 0), Vec3(r - gap / 2, 0, 0)});
   Workspace ws(m);
+  ws.keep_loads = true;
   step(m, s, ws);
   ASSERT_EQ(s.contacts.size(), 1u);
   const Contact& c = s.contacts[0];

@@ -12,6 +12,7 @@ TEST(StaticCharge, SettlesStaysStillAndTheShellCarriesItsWeight) {
   MillModel m = mill_model(0.15, 150, 0.0, pair(1e4, 0.4, 0.35), 0.0, 3.0);
   MillState s = initial_state(m);
   Workspace ws(m);
+  ws.keep_loads = true;  // reads the mill's push contact by contact
   while (s.time < 0) step(m, s, ws);  // settle 3 s
   const std::vector<Vec3> x0 = s.x;
   double weight = 0;

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "collision/bullet_convert.hpp"
 #include "collision/closest_point.hpp"
@@ -119,11 +120,37 @@ class AnalyticDetector final : public CollisionDetector {
     for (const auto& b : blocks_) out.insert(out.end(), b.begin(), b.end());
   }
 
-  void detect_blocks(const MillModel& m, const MillState& s, std::vector<std::vector<RawContact>>& blocks) override {
-    // A charge of a few blocks is not worth a thread's start (lab-2d: 39 bodies).
-    if (threads_ <= 1 || prim_.size() < 4 * kBodiesPerBlock) return CollisionDetector::detect_blocks(m, s, blocks);
+  void detect_blocks(const MillModel&, const MillState& s, std::vector<DetectedBlock>& blocks) override {
     prepare(s);
-    emit_blocks(blocks);
+    // A charge of a few blocks is not worth a thread's start (lab-2d: 39 bodies): then
+    // three blocks, the pairs, the large bodies' pairs and the mesh.
+    if (threads_ <= 1 || prim_.size() < 4 * kBodiesPerBlock) {
+      blocks.resize(3);
+      for (auto& b : blocks) clear(b, false);
+      if (has_cylinders_) {
+        pairs(0, order_.size(), blocks[0].points);
+      } else {
+        blocks[0].merged = true;
+        pairs(0, order_.size(), blocks[0].contacts);
+      }
+      large_pairs(blocks[1].points);
+      mesh_pairs(0, prim_.size(), blocks[2].points);
+      return;
+    }
+    const std::size_t pair_blocks = block_count(order_.size(), kBodiesPerBlock);
+    const std::size_t mesh_blocks = block_count(prim_.size(), kBodiesPerBlock);
+    blocks.resize(pair_blocks + mesh_blocks + 1);
+    for (std::size_t k = 0; k < blocks.size(); ++k) clear(blocks[k], k < pair_blocks && !has_cylinders_);
+    for_blocks(order_.size(), kBodiesPerBlock, threads_, [&](std::size_t k, std::size_t p0, std::size_t p1) {
+      if (blocks[k].merged)
+        pairs(p0, p1, blocks[k].contacts);
+      else
+        pairs(p0, p1, blocks[k].points);
+    });
+    large_pairs(blocks[pair_blocks].points);
+    for_blocks(prim_.size(), kBodiesPerBlock, threads_, [&](std::size_t k, std::size_t i0, std::size_t i1) {
+      mesh_pairs(i0, i1, blocks[pair_blocks + 1 + k].points);
+    });
   }
 
   std::uint64_t list_builds() const override { return builds_; }
@@ -190,11 +217,21 @@ class AnalyticDetector final : public CollisionDetector {
     build_mesh_list();
   }
 
-  void touch(const Packed& p, const Packed& q, std::vector<RawContact>& out) const {
+  static void clear(DetectedBlock& b, bool merged) {
+    b.points.clear();
+    b.contacts.clear();
+    b.merged = merged;
+  }
+
+  // Out is RawContact points, or (spheres only) Contacts: one point a pair, the same values.
+  template <class Out>
+  void touch(const Packed& p, const Packed& q, std::vector<Out>& out) const {
     const Vec3 d = p.x - q.x;
     const double d2 = d.squaredNorm(), rr = p.r + q.r;
     if (d2 >= rr * rr || d2 == 0) return;
-    if (has_cylinders_) return touch_general(p.id, q.id, out);
+    if constexpr (std::is_same_v<Out, RawContact>) {
+      if (has_cylinders_) return touch_general(p.id, q.id, out);
+    }
     const bool p_first = p.id < q.id;
     const Packed& a = p_first ? p : q;
     const Packed& b = p_first ? q : p;
@@ -202,7 +239,7 @@ class AnalyticDetector final : public CollisionDetector {
     const Vec3 n = (p_first ? d : Vec3(-d)) / dist;
     const double depth = rr - dist;
     // The midpoint of the overlap: each sphere deforms by half.
-    out.push_back(RawContact{a.id, b.id, b.x + n * (b.r - 0.5 * depth), n, depth});
+    out.push_back(Out{a.id, b.id, b.x + n * (b.r - 0.5 * depth), n, depth});
   }
 
   // Any pair of shapes, normal from the higher index to the lower.
@@ -374,7 +411,8 @@ class AnalyticDetector final : public CollisionDetector {
     for (const auto& f : found) cand_.insert(cand_.end(), f.begin(), f.end());
   }
 
-  void pairs(std::size_t p0, std::size_t p1, std::vector<RawContact>& out) const {
+  template <class Out>
+  void pairs(std::size_t p0, std::size_t p1, std::vector<Out>& out) const {
     for (std::size_t p = p0; p < p1; ++p)
       for (std::uint32_t k = pair_start_[p]; k < pair_start_[p + 1]; ++k) touch(packed_[p], packed_[pair_q_[k]], out);
   }

@@ -4,8 +4,8 @@
 
 namespace millsim {
 
-void merge_contacts(std::vector<RawContact>& raw, double merge_cos, std::vector<Contact>& out) {
-  out.clear();
+void merge_contacts(std::vector<RawContact>& raw, double merge_cos, std::vector<Contact>& out, bool append) {
+  if (!append) out.clear();
   std::vector<char> used;
   for (std::size_t i = 0; i < raw.size();) {
     std::size_t j = i;

@@ -15,6 +15,7 @@ namespace millsim {
 // for a hull's clipped face polygon, depth x the polygon's area share).
 // Backends report the points of one pair next to each other (a Bullet manifold,
 // one sphere's query of one part), so runs of equal (a, b) are merged without sorting.
-void merge_contacts(std::vector<RawContact>& raw, double merge_cos, std::vector<Contact>& out);
+// append: add to out's end instead of replacing it.
+void merge_contacts(std::vector<RawContact>& raw, double merge_cos, std::vector<Contact>& out, bool append = false);
 
 }  // namespace millsim

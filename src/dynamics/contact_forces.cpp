@@ -189,7 +189,9 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     std::fill(b.parts.begin(), b.parts.end(), Workspace::PartLoad{});
     b.books = Workspace::StepBooks{};
   }
-  ws.load.resize(nc);  // kept on one thread too: tests read a contact's loads
+  // One thread keeps a contact's loads only when asked (Workspace::keep_loads): they go
+  // straight onto the bodies, and storing them would be 80 bytes a contact written for nothing.
+  if (gathered || ws.keep_loads) ws.load.resize(nc);
   if (gathered) {
     // A block of contacts runs on the thread that moved the first one's body a.
     const auto body_block = [&](std::size_t k) {
@@ -205,8 +207,9 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     std::fill(ws.power.begin(), ws.power.end(), 0.0);
     for_blocks(nc, kContactsPerBlock, 1, [&](std::size_t k, std::size_t c0, std::size_t c1) {
       for (std::size_t ci = c0; ci < c1; ++ci) {
-        const Workspace::ContactLoad& l = ws.load[ci];
-        evaluate(m, s, ws, ci, ws.block_sums[k], ws.load[ci]);
+        Workspace::ContactLoad l;
+        evaluate(m, s, ws, ci, ws.block_sums[k], l);
+        if (ws.keep_loads) ws.load[ci] = l;
         const Contact& c = s.contacts[ci];
         ws.force[c.a] += l.force;
         ws.moment[c.a] += l.moment_a;

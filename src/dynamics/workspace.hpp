@@ -37,7 +37,7 @@ struct Workspace {
   };
   std::vector<BodyKin> kin;
   // Stage 1's scratch: the backend's points and their merged contacts, per block.
-  std::vector<std::vector<RawContact>> raw_blocks;
+  std::vector<DetectedBlock> detected;
   std::vector<std::vector<Contact>> contact_blocks;
   std::vector<std::size_t> contact_offsets;
   HistoryTable next_history;
@@ -83,7 +83,8 @@ struct Workspace {
     Vec3 force, moment_a, moment_b;
     double heat;
   };
-  std::vector<ContactLoad> load;
+  std::vector<ContactLoad> load;  // on one thread, filled only with keep_loads
+  bool keep_loads = false;        // tests and tools that read each contact's loads
   std::vector<int> slot, slot_fill;  // per contact, its entry in next_history
   std::vector<int> by_body_start, by_body_fill, by_body;
   struct BlockSums {
