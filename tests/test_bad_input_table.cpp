@@ -186,7 +186,9 @@ TEST(BadInput, TableOfRefusals) {
       EXPECT_EQ(first.substr(0, want.size()), want) << r.what;
     else
       EXPECT_EQ(first, want) << r.what;
-    if (r.rc != 0 && !r.signal) EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << r.what << ": one line: " << text;
+    if (r.rc != 0 && !r.signal) {
+      EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << r.what << ": one line: " << text;
+    }
     if (!r.absent.empty()) {
       const std::string gone = fill(r.absent, d, mesh);
       for (const auto& e : fs::directory_iterator(fs::path(gone).parent_path()))

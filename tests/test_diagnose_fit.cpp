@@ -131,7 +131,9 @@ TEST(DiagnoseFit, AResponseTheQuadraticCannotFollowCarriesItsLackOfFit) {
   EXPECT_GT(std::sqrt(curved.discrepancy[4]), 0.1 * step);
   EXPECT_LT(std::sqrt(curved.discrepancy[4]), step);
   for (int j = 0; j < F; ++j) {
-    if (j != 4) EXPECT_LT(std::sqrt(curved.discrepancy[j]), 3 * kSd[j]) << j;
+    if (j != 4) {
+      EXPECT_LT(std::sqrt(curved.discrepancy[j]), 3 * kSd[j]) << j;
+    }
     EXPECT_LT(std::sqrt(linear.discrepancy[j]), 3 * kSd[j]) << j;
   }
   EXPECT_DOUBLE_EQ(curved.d(0.0)[4], 0.0);

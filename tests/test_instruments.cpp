@@ -152,7 +152,9 @@ TEST_P(ThermalShare, HeatInIsTheShareOfEveryBookAtItsContacts) {
   const double books = e.dissipated() + e.diss_torque;
   ASSERT_GT(books, 1.0);
   ASSERT_GT(e.diss_t, 0.1);
-  if (GetParam() == "scaled") ASSERT_GT(std::abs(e.diss_torque), 0.01) << "the torque line must be in play";
+  if (GetParam() == "scaled") {
+    ASSERT_GT(std::abs(e.diss_torque), 0.01) << "the torque line must be in play";
+  }
   EXPECT_NEAR(r.heat.back(), 0.5 * books, 1e-9 * books);
   EXPECT_NEAR(r.temp.back() - th.ambient, r.heat.back() / th.heat_capacity, 1e-9);
 }
