@@ -105,19 +105,13 @@ class AnalyticDetector final : public CollisionDetector {
   // lab-3d's balls then rebuild every 50 to 100 steps (docs/performance.md, Neighbour list).
   static constexpr double kDefaultSkin = 0.1;
 
-  void detect(const MillModel&, const MillState& s, std::vector<RawContact>& out) override {
-    prepare(s);
-    if (threads_ <= 1 || prim_.size() < 4 * kBodiesPerBlock) {
-      pairs(0, order_.size(), out);
-      large_pairs(out);
-      mesh_pairs(0, prim_.size(), out);
-      return;
+  // The blocks joined, sphere pairs' contacts back as the points they were made from.
+  void detect(const MillModel& m, const MillState& s, std::vector<RawContact>& out) override {
+    detect_blocks(m, s, blocks_);
+    for (const DetectedBlock& b : blocks_) {
+      out.insert(out.end(), b.points.begin(), b.points.end());
+      for (const Contact& c : b.contacts) out.push_back(RawContact{c.a, c.b, c.point, c.normal, c.delta});
     }
-    emit_blocks(blocks_);
-    std::size_t total = out.size();
-    for (const auto& b : blocks_) total += b.size();
-    out.reserve(total);
-    for (const auto& b : blocks_) out.insert(out.end(), b.begin(), b.end());
   }
 
   void detect_blocks(const MillModel&, const MillState& s, std::vector<DetectedBlock>& blocks) override {
@@ -137,6 +131,8 @@ class AnalyticDetector final : public CollisionDetector {
       mesh_pairs(0, prim_.size(), blocks[2].points);
       return;
     }
+    // Threads: blocks of the charge's pairs, the large bodies' pairs, blocks of bodies
+    // against the mesh; each block writes its own list, in an order fixed by the list alone.
     const std::size_t pair_blocks = block_count(order_.size(), kBodiesPerBlock);
     const std::size_t mesh_blocks = block_count(prim_.size(), kBodiesPerBlock);
     blocks.resize(pair_blocks + mesh_blocks + 1);
@@ -171,21 +167,6 @@ class AnalyticDetector final : public CollisionDetector {
     if (stale()) rebuild();
     for_blocks(order_.size(), kBodiesPerBlock, threads_, [&](std::size_t, std::size_t k0, std::size_t k1) {
       for (std::size_t k = k0; k < k1; ++k) packed_[k].x = prim_[order_[k]].c;
-    });
-  }
-
-  // Pairs of the charge, then the large bodies' pairs, then every body against the mesh:
-  // each block writes its own list, in an order fixed by the list alone.
-  void emit_blocks(std::vector<std::vector<RawContact>>& blocks) const {
-    const std::size_t pair_blocks = block_count(order_.size(), kBodiesPerBlock);
-    const std::size_t mesh_blocks = block_count(prim_.size(), kBodiesPerBlock);
-    blocks.resize(pair_blocks + mesh_blocks + 1);
-    for (auto& b : blocks) b.clear();
-    for_blocks(order_.size(), kBodiesPerBlock, threads_,
-               [&](std::size_t k, std::size_t p0, std::size_t p1) { pairs(p0, p1, blocks[k]); });
-    large_pairs(blocks[pair_blocks]);
-    for_blocks(prim_.size(), kBodiesPerBlock, threads_, [&](std::size_t k, std::size_t i0, std::size_t i1) {
-      mesh_pairs(i0, i1, blocks[pair_blocks + 1 + k]);
     });
   }
 
@@ -472,7 +453,7 @@ class AnalyticDetector final : public CollisionDetector {
   std::vector<int> large_j_;
   std::vector<std::uint32_t> cand_start_;          // per body, its candidate triangles
   std::vector<Candidate> cand_;
-  std::vector<std::vector<RawContact>> blocks_;
+  std::vector<DetectedBlock> blocks_;           // detect()'s scratch
   std::vector<char> moved_;
   std::vector<std::size_t> slot_cell_;             // list build scratch: each packed body's cell,
   std::vector<std::uint32_t> pair_count_;          // its pair count, each block's pairs

@@ -13,9 +13,11 @@ void detect_contacts(const MillModel& m, MillState& s, Workspace& ws) {
   std::vector<DetectedBlock>& blocks = ws.detected;
   ws.detector->detect_blocks(m, s, blocks);
   const std::size_t nb = blocks.size();
+  // A backend that ran on one thread hands at most three blocks (the analytic one: pairs,
+  // large bodies' pairs, mesh), too few to share out.
   if (m.threads <= 1 || nb <= 3) {
-    // One thread: the first block's contacts become the list (the old list's storage
-    // goes back to the block for the next step), the others merge onto its end.
+    // In order: the first block's contacts become the list (the old list's storage goes
+    // back to the block for the next step), the others merge onto its end.
     s.contacts.clear();
     for (std::size_t k = 0; k < nb; ++k) {
       DetectedBlock& b = blocks[k];
