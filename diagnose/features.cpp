@@ -39,6 +39,12 @@ std::vector<Feature> features(const nlohmann::json& m) {
       if (number(m["track_profile"], k)) add(std::string("track.") + k, "track", m["track_profile"][k].get<double>());
   if (m.contains("gyro_clip") && number(m["gyro_clip"], "fraction_any_axis"))
     add("gyro.clip_fraction", "gyro", m["gyro_clip"]["fraction_any_axis"].get<double>());
+  // Two measurands that see how rolling is braked at low relative spin, which the
+  // energies do not (docs/diagnosis.md, The rolling laws told apart).
+  if (m.contains("carried") && number(m["carried"], "fraction"))
+    add("track.carried_fraction", "track", m["carried"]["fraction"].get<double>());
+  if (m.contains("gyro_off_axis") && number(m["gyro_off_axis"], "rms_rad_s"))
+    add("gyro.off_axis_rms", "gyro", m["gyro_off_axis"]["rms_rad_s"].get<double>());
   if (m.contains("drive_torque") && number(m["drive_torque"], "mean_Nm")) {
     add("torque.mean_Nm", "torque", m["drive_torque"]["mean_Nm"].get<double>());
     if (m["drive_torque"].contains("shares"))

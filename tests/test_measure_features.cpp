@@ -342,6 +342,13 @@ TEST(ExportLabFeatures, LabFolderMeasuresLikeTheRun) {
   EXPECT_NEAR(f["cascade"].get<double>() + f["shoulder"].get<double>() + f["toe"].get<double>() + f["bed"].get<double>(),
               1.0, 1e-12);
 
+  // The two rolling measurands: the same track and gyro, the same numbers; the run's
+  // disk (a cylinder, symmetric about its body y) has an axis the lab's meta.toml keeps.
+  EXPECT_EQ(lab["carried"], run["carried"]);
+  EXPECT_EQ(lab["gyro_off_axis"], run["gyro_off_axis"]);
+  EXPECT_EQ(run["gyro_off_axis"]["symmetry_axis"].get<int>(), 1) << run["gyro_off_axis"];
+  EXPECT_GT(run["gyro_off_axis"]["rms_rad_s"].get<double>(), 0.0);
+
   // The gyro: the run knows its range from the scene, the lab with --gyro-range-known from
   // meta.toml; both count the same samples.
   EXPECT_EQ(run["gyro_clip"]["range_source"], "scene");

@@ -8,11 +8,13 @@
 #include "core/error.hpp"
 #include "io/h5file.hpp"
 #include "lab/lab_import.hpp"
+#include "measure/carried.hpp"
 #include "measure/centrifuging.hpp"
 #include "measure/charge_energy.hpp"
 #include "measure/charge_motion.hpp"
 #include "measure/drive_torque.hpp"
 #include "measure/gyro_clip.hpp"
+#include "measure/gyro_off_axis.hpp"
 #include "measure/run_reader.hpp"
 #include "measure/spectrum.hpp"
 #include "measure/summary.hpp"
@@ -162,6 +164,8 @@ MeasureSet load_measure_set(const std::string& spec, const LoadOptions& opt) {
   set.summary["zones"] = to_json(track_zones(b, mo.from, mo.to, mo.g));
   set.summary["track_profile"] = to_json(track_profile(b, mo.from, mo.to));
   set.summary["gyro_clip"] = to_json(gyro_clip(b, mo.from, mo.to));
+  set.summary["carried"] = to_json(carried(b, mo.from, mo.to, mo.g));
+  set.summary["gyro_off_axis"] = to_json(gyro_off_axis(b, mo.from, mo.to));
   const bool is_run = meta["kind"] == "run";
   if (!b.drive_torque) {
     const char* missing = is_run ? "no /mill/torque" : "no torque.csv";
