@@ -45,6 +45,12 @@ std::vector<Feature> features(const nlohmann::json& m) {
     add("track.carried_fraction", "track", m["carried"]["fraction"].get<double>());
   if (m.contains("gyro_off_axis") && number(m["gyro_off_axis"], "rms_rad_s"))
     add("gyro.off_axis_rms", "gyro", m["gyro_off_axis"]["rms_rad_s"].get<double>());
+  // The gyro's zero across the accelerometers' baseline, per body axis (docs/measurands.md).
+  if (m.contains("gyro_accel_bias") && m["gyro_accel_bias"].contains("bias_rad_s")) {
+    const auto& b = m["gyro_accel_bias"]["bias_rad_s"];
+    for (int a = 0; a < 3 && a < static_cast<int>(b.size()); ++a)
+      if (b[a].is_number()) add(std::string("gyro.accel_bias_") + "xyz"[a], "gyro", b[a].get<double>());
+  }
   if (m.contains("drive_torque") && number(m["drive_torque"], "mean_Nm")) {
     add("torque.mean_Nm", "torque", m["drive_torque"]["mean_Nm"].get<double>());
     if (m["drive_torque"].contains("shares"))

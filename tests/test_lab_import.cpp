@@ -425,6 +425,24 @@ TEST_F(LabImport, GyroRangeIsOptionalAndChecked) {
   expect_error("meta.toml: camera_rate: missing", "Hz");
 }
 
+TEST_F(LabImport, AccelOffsetsAreOptionalAndChecked) {
+  EXPECT_FALSE(import_lab(dir.string()).accel_offsets);
+  write("meta.toml", std::string(kMeta) + "accel_offsets = [[0.03, 0, 0], [-0.03, 0.0, 0.001]]\n");
+  const auto s = import_lab(dir.string());
+  ASSERT_TRUE(s.accel_offsets);
+  EXPECT_DOUBLE_EQ((*s.accel_offsets)[0].x(), 0.03);
+  EXPECT_DOUBLE_EQ((*s.accel_offsets)[1].x(), -0.03);
+  EXPECT_DOUBLE_EQ((*s.accel_offsets)[1].z(), 0.001);
+  write("meta.toml", std::string(kMeta) + "accel_offsets = [0.03, 0, 0]\n");
+  expect_error("meta.toml:8: accel_offsets", "2x3 array");
+  write("meta.toml", std::string(kMeta) + "accel_offsets = [[0.03, 0, 0], [-0.03, 0]]\n");
+  expect_error("meta.toml:8: accel_offsets", "2x3 array");
+  write("meta.toml", std::string(kMeta) + "accel_offsets = [[0.03, 0, 0], [-0.03, \"0\", 0]]\n");
+  expect_error("meta.toml:8: accel_offsets", "row 2 must hold 3 finite numbers");
+  write("meta.toml", std::string(kMeta) + "accel_offsets = [[0.03, 0, 0], [0.03, 0, 0]]\n");
+  expect_error("meta.toml:8: accel_offsets", "same point");
+}
+
 // ---- the CSV reader on its own -------------------------------------------------
 
 TEST_F(LabImport, CsvReaderKeepsAskedColumnsInAskedOrder) {

@@ -348,6 +348,11 @@ TEST(ExportLabFeatures, LabFolderMeasuresLikeTheRun) {
   EXPECT_EQ(lab["gyro_off_axis"], run["gyro_off_axis"]);
   EXPECT_EQ(run["gyro_off_axis"]["symmetry_axis"].get<int>(), 1) << run["gyro_off_axis"];
   EXPECT_GT(run["gyro_off_axis"]["rms_rad_s"].get<double>(), 0.0);
+  // The gyro's bias check: the lab's meta.toml carries the accelerometers' offsets.
+  EXPECT_EQ(lab["gyro_accel_bias"], run["gyro_accel_bias"]);
+  ASSERT_TRUE(run["gyro_accel_bias"].contains("bias_rad_s")) << run["gyro_accel_bias"];
+  EXPECT_NEAR(run["gyro_accel_bias"]["baseline_m"].get<double>(), 0.06, 0.003);  // offsets +-0.03 m along x
+  EXPECT_LT(std::abs(run["gyro_accel_bias"]["bias_rad_s"][1].get<double>()), 0.01);  // the scene's gyro has no bias
 
   // The gyro: the run knows its range from the scene, the lab with --gyro-range-known from
   // meta.toml; both count the same samples.

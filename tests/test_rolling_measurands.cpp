@@ -1,6 +1,7 @@
 // The two measurands that see how rolling is braked at low relative spin
-// (docs/measurands.md, Carried with the shell and Rocking): hand-made series with
-// answers known in closed form, and the diagnosis's feature names for them.
+// (docs/measurands.md, carried and gyro_off_axis): hand-made series with answers
+// known in closed form, and the diagnosis's feature names for them and for the
+// gyro's bias check (tests/test_gyro_accel_bias.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -127,6 +128,11 @@ TEST(RollingMeasurands, AreDiagnosisFeatures) {
   ASSERT_TRUE(f.count("gyro.off_axis_rms"));
   EXPECT_DOUBLE_EQ(f.at("track.carried_fraction"), 0.0125);
   EXPECT_DOUBLE_EQ(f.at("gyro.off_axis_rms"), 1.18);
+  m["gyro_accel_bias"] = {{"bias_rad_s", {nullptr, 0.31, -0.02}}};
+  const auto fb = diagnose::feature_map(m);
+  EXPECT_FALSE(fb.count("gyro.accel_bias_x"));
+  EXPECT_DOUBLE_EQ(fb.at("gyro.accel_bias_y"), 0.31);
+  EXPECT_DOUBLE_EQ(fb.at("gyro.accel_bias_z"), -0.02);
   // A sphere's section has no rms: no feature, so a 3D library simply lacks it.
   m["gyro_off_axis"] = {{"error", "no axis"}};
   EXPECT_FALSE(diagnose::feature_map(m).count("gyro.off_axis_rms"));

@@ -44,6 +44,11 @@ void export_lab(const measure::BodySeries& b, const std::string& folder, const E
     std::fprintf(f, "]\nmill_radius = %.17g\nmill_speed_percent = %.17g\nlifters = %d\ncamera_rate = %.17g\n",
                  b.mill_radius, b.mill_speed_percent, b.lifters, b.camera_rate);
     if (opt.gyro_range_known) std::fprintf(f, "gyro_range = %.17g\n", *b.gyro_range);
+    if (b.accel_1 && b.accel_offsets) {
+      const auto& o = *b.accel_offsets;
+      std::fprintf(f, "accel_offsets = [[%.17g, %.17g, %.17g], [%.17g, %.17g, %.17g]]\n", o[0].x(), o[0].y(), o[0].z(),
+                   o[1].x(), o[1].y(), o[1].z());
+    }
     std::fclose(f);
   }
   write3(tmp / "gyro.csv", "t,wx,wy,wz", b.gyro, 3);

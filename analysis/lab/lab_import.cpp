@@ -50,7 +50,7 @@ std::string approx(double v) {
 // ---- meta.toml ------------------------------------------------------------
 
 const char* const kMetaKeys[] = {"body", "mass", "inertia", "mill_radius", "mill_speed_percent", "lifters",
-                                 "camera_rate", "gyro_range"};
+                                 "camera_rate", "gyro_range", "accel_offsets"};
 
 struct Meta {
   std::string file;
@@ -111,7 +111,7 @@ void read_meta(const Meta& m, measure::BodySeries& s) {
   if (unknown)
     m.fail(unknown, unknown_key,
            "unknown key (meta.toml has body, mass, inertia, mill_radius, mill_speed_percent, lifters, camera_rate; "
-           "optional: gyro_range)");
+           "optional: gyro_range, accel_offsets)");
 
   {
     const toml::node& n = m.need("body", "a string, the body's name");
@@ -166,6 +166,26 @@ void read_meta(const Meta& m, measure::BodySeries& s) {
   if (m.root.get("gyro_range")) {
     s.gyro_range = m.number("gyro_range", "rad/s, > 0, the gyro's range per axis", 0);
     s.gyro_range_source = "meta";
+  }
+  // Where the two accelerometers sit (m, body frame, from the centre of mass): optional,
+  // for the gyro's bias check against them (measure/gyro_accel_bias.hpp).
+  if (const toml::node* n = m.root.get("accel_offsets")) {
+    const std::string shape = "a 2x3 array [[x1, y1, z1], [x2, y2, z2]] in m, body frame";
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 2) m.fail(n, "accel_offsets", "must be " + shape);
+    std::array<Vec3, 2> o;
+    for (int r = 0; r < 2; ++r) {
+      const toml::array* row = a->get(r)->as_array();
+      if (!row || row->size() != 3) m.fail(n, "accel_offsets", "must be " + shape);
+      for (int c = 0; c < 3; ++c) {
+        const auto v = Meta::as_number(*row->get(c));
+        if (!v || !std::isfinite(*v))
+          m.fail(n, "accel_offsets", "row " + std::to_string(r + 1) + " must hold 3 finite numbers (m)");
+        o[r][c] = *v;
+      }
+    }
+    if (!((o[1] - o[0]).norm() > 0)) m.fail(n, "accel_offsets", "the two accelerometers sit at the same point");
+    s.accel_offsets = o;
   }
 }
 

@@ -3,6 +3,7 @@
 // comes from a simulated run (the run's virtual instruments) or from a lab
 // (logger and tracker exports): one record, so both go through the same analysis
 // (the thesis's caveat, section 3.5.5).
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,9 @@ struct BodySeries {
   // the side the charge is lifted; v[k].z() unused (0).
   TimeSeries3 track;         // m
   std::optional<TimeSeries3> accel_1, accel_2;  // m/s^2, specific force, body frame
+  // m, body frame, from the centre of mass: where the two accelerometers sit, where known
+  // (a run's scene; a lab's meta.toml accel_offsets). The gyro's bias check needs them.
+  std::optional<std::array<Vec3, 2>> accel_offsets;
   std::optional<std::vector<double>> temperature_t, temperature;  // s, K
   std::optional<DriveTorque> drive_torque;
 };

@@ -13,6 +13,7 @@
 #include "measure/charge_energy.hpp"
 #include "measure/charge_motion.hpp"
 #include "measure/drive_torque.hpp"
+#include "measure/gyro_accel_bias.hpp"
 #include "measure/gyro_clip.hpp"
 #include "measure/gyro_off_axis.hpp"
 #include "measure/run_reader.hpp"
@@ -166,6 +167,7 @@ MeasureSet load_measure_set(const std::string& spec, const LoadOptions& opt) {
   set.summary["gyro_clip"] = to_json(gyro_clip(b, mo.from, mo.to));
   set.summary["carried"] = to_json(carried(b, mo.from, mo.to, mo.g));
   set.summary["gyro_off_axis"] = to_json(gyro_off_axis(b, mo.from, mo.to));
+  set.summary["gyro_accel_bias"] = to_json(gyro_accel_bias(b, mo.from, mo.to));
   const bool is_run = meta["kind"] == "run";
   if (!b.drive_torque) {
     const char* missing = is_run ? "no /mill/torque" : "no torque.csv";

@@ -85,6 +85,10 @@ BodySeries read_run(const std::string& path, const std::string& body) {
     }
     b.accel_1 = a1;
     b.accel_2 = a2;
+    if (f.has(g + "/accelerometers/offsets")) {
+      const auto o = f.read(g + "/accelerometers/offsets");
+      if (o.size() == 6) b.accel_offsets = std::array<Vec3, 2>{Vec3(o[0], o[1], o[2]), Vec3(o[3], o[4], o[5])};
+    }
   }
   if (f.has(g + "/temperature/kelvin")) {
     b.temperature_t = f.read(g + "/temperature/time");
