@@ -426,8 +426,34 @@ ModelFit fit_single(const Context& c, const Response& r) {
   }
   // 95 % profile interval: where -2 log L is within chi2_1(0.95) = 3.84 of its minimum.
   double lo = xs[best], hi = xs[best];
-  for (int i = best; i >= 0 && ll[i] <= ll[best] + 3.841; --i) lo = xs[i];
-  for (int i = best; i < n && ll[i] <= ll[best] + 3.841; ++i) hi = xs[i];
+  int ilo = best, ihi = best;
+  for (int i = best; i >= 0 && ll[i] <= ll[best] + 3.841; --i) lo = xs[ilo = i];
+  for (int i = best; i < n && ll[i] <= ll[best] + 3.841; ++i) hi = xs[ihi = i];
+  // A measurand as sure as the gyro's bias check makes the profile narrower than a few
+  // grid steps, and the interval would shrink to one grid point beside the truth: look
+  // again on a grid 60 times finer around the best, where the interval stays inside it.
+  if (ihi - ilo < 6) {
+    const int a = std::max(best - 3, 0), b = std::min(best + 3, n - 1), m = 6 * 60 + 1;
+    std::vector<double> fx(m), fl(m);
+    int fb = 0;
+    for (int i = 0; i < m; ++i) {
+      fx[i] = xs[a] + (xs[b] - xs[a]) * i / (m - 1);
+      const Eigen::VectorXd di = restrict(r.d(fx[i]), c.idx);
+      fl[i] = eval(c, restrict(r.at(fx[i]), c.idx), r.h(fx[i]), nullptr, &di);
+      if (fl[i] < fl[fb]) fb = i;
+    }
+    if (fl[fb] <= ll[best]) {
+      double flo = fx[fb], fhi = fx[fb];
+      int jlo = fb, jhi = fb;
+      for (int i = fb; i >= 0 && fl[i] <= fl[fb] + 3.841; --i) flo = fx[jlo = i];
+      for (int i = fb; i < m && fl[i] <= fl[fb] + 3.841; ++i) fhi = fx[jhi = i];
+      // An end of the fine grid still inside keeps the coarse grid's end there.
+      lo = jlo > 0 || a == 0 ? flo : lo;
+      hi = jhi < m - 1 || b == n - 1 ? fhi : hi;
+      xs.push_back(fx[fb]);
+      best = static_cast<int>(xs.size()) - 1;
+    }
+  }
   f.axis = {xs[best]};
   f.strength = {strength_at(*r.effect, xs[best])};
   f.lo = {strength_at(*r.effect, lo)};

@@ -32,6 +32,22 @@ bool at_top(const Vec3& v, const Vec3& top) {
   return false;
 }
 
+// The gyro's white noise sd (the largest over its axes), from the second difference
+// n_k = w_k - (w_{k-1} + w_{k+1}) / 2, whose sd is sqrt(3/2) sigma for a white noise on a
+// motion smooth over 2 ms; a median absolute deviation, so impacts do not count.
+double white_noise_sd(const TimeSeries3& g, double from, double to) {
+  double worst = 0;
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> d;
+    for (std::size_t k = 1; k + 1 < g.t.size(); ++k)
+      if (g.t[k - 1] >= from && g.t[k + 1] <= to) d.push_back(std::abs(g.v[k][a] - 0.5 * (g.v[k - 1][a] + g.v[k + 1][a])));
+    if (d.empty()) continue;
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    worst = std::max(worst, 1.4826 * d[d.size() / 2] / std::sqrt(1.5));
+  }
+  return worst;
+}
+
 }  // namespace
 
 GyroAccelBias gyro_accel_bias(const BodySeries& b, double from, double to) {
@@ -51,19 +67,30 @@ GyroAccelBias gyro_accel_bias(const BodySeries& b, double from, double to) {
   }
   const GyroClip clip = gyro_clip(b, from, to);
   const double gyro_top = clip.range ? *clip.range * (1 - clip_rule::kAtRangeRel) : INFINITY;
+  // Near the range a sample survives only if its noise pulls it back below, so the
+  // noise of the samples kept there is not zero-mean and reads as a bias. The samples
+  // are therefore chosen by their neighbours (the instrument), 4 noise sd inside the
+  // range: their noise is independent of the sample's, and the sample itself then
+  // clips only beyond 4 sd.
+  const double keep_below = gyro_top - 4 * white_noise_sd(g, from, to);
   const Vec3 top1 = tops(a1, from, to), top2 = tops(a2, from, to);
-  // The samples used: the pair's difference and the gyro at the same instant.
-  std::vector<std::pair<Vec3, Vec3>> use;  // (f_2 - f_1, w_g)
+  // The samples used: the pair's difference, the gyro at the same instant, and the
+  // gyro's neighbours on both sides (the instrument, below).
+  struct Use {
+    Vec3 df, w, wz;
+  };
+  std::vector<Use> use;
   std::size_t j = 0;
   for (std::size_t k = 0; k < a1.t.size(); ++k) {
     const double t = a1.t[k];
     if (t < from || t > to || at_top(a1.v[k], top1) || at_top(a2.v[k], top2)) continue;
     while (j + 1 < g.t.size() && g.t[j + 1] < t) ++j;
-    if (j + 1 >= g.t.size() || g.t[j] > t) continue;
-    const Vec3 &w0 = g.v[j], &w1 = g.v[j + 1];
-    if (w0.cwiseAbs().maxCoeff() >= gyro_top || w1.cwiseAbs().maxCoeff() >= gyro_top) continue;
+    if (j < 1 || j + 2 >= g.t.size() || g.t[j] > t) continue;
+    const Vec3 &w0 = g.v[j], &w1 = g.v[j + 1], &wl = g.v[j - 1], &wr = g.v[j + 2];
+    if (std::max(wl.cwiseAbs().maxCoeff(), wr.cwiseAbs().maxCoeff()) >= keep_below) continue;
+    if (std::max(w0.cwiseAbs().maxCoeff(), w1.cwiseAbs().maxCoeff()) >= gyro_top) continue;
     const double s = (t - g.t[j]) / (g.t[j + 1] - g.t[j]);
-    use.emplace_back(a2.v[k] - a1.v[k], w0 + s * (w1 - w0));
+    use.push_back({a2.v[k] - a1.v[k], w0 + s * (w1 - w0), 0.5 * (wl + wr)});
   }
   out.samples = use.size();
   if (use.size() < kMinSamples) {
@@ -86,15 +113,23 @@ GyroAccelBias gyro_accel_bias(const BodySeries& b, double from, double to) {
     e1 = (std::abs(dh.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(dh).normalized();
     e2 = dh.cross(e1);
   }
+  // Instrumental variables: the gyro's noise is in u and in w_g alike, and correlated
+  // between them (u holds 2 w . n), so plain least squares reads noise as a bias (-0.02
+  // rad/s at 0.5 rad/s of noise on lab-2d). The regressors rebuilt from the gyro's two
+  // neighbouring samples carry the same motion (it changes little in 2 ms) and noise
+  // independent of the sample's own, which makes the estimate consistent for a white noise.
+  auto regressors = [&](const Vec3& w) {
+    const double wd = w.dot(dh);
+    return Eigen::Vector4d(w.squaredNorm() - wd * wd, w.dot(e1), w.dot(e2), 1.0);
+  };
   Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
   Eigen::Vector4d r = Eigen::Vector4d::Zero();
-  for (const auto& [df, w] : use) {
-    const double wd = w.dot(dh);
-    const Eigen::Vector4d x(w.squaredNorm() - wd * wd, w.dot(e1), w.dot(e2), 1.0);
-    A += x * x.transpose();
-    r += x * df.dot(dh);
+  for (const Use& x : use) {
+    const Eigen::Vector4d z = regressors(x.wz);
+    A += z * regressors(x.w).transpose();
+    r += z * x.df.dot(dh);
   }
-  const Eigen::Vector4d beta = A.ldlt().solve(r);
+  const Eigen::Vector4d beta = A.partialPivLu().solve(r);
   if (!(beta[0] < 0)) {
     out.error = "the pair's reading does not fall with the spin's square: not two sensors on one rigid body";
     return out;

@@ -35,8 +35,10 @@ struct GyroAccelBias {
 // accelerometer sits at its largest reading on any axis (a clipped sensor's plateau).
 // d = r_2 - r_1 from b.accel_offsets (the baseline's direction must be known: one
 // estimated from the data is a few degrees off, and the spin's pull along the error
-// then reads as a bias of 0.1 rad/s). Least squares of y = (f_2 - f_1) . d_hat on
-// u = |w_g|^2 - (w_g . d_hat)^2, w_g . e_1, w_g . e_2 and 1, with e_1, e_2 across d:
+// then reads as a bias of 0.1 rad/s). y = (f_2 - f_1) . d_hat fitted on
+// u = |w_g|^2 - (w_g . d_hat)^2, w_g . e_1, w_g . e_2 and 1, with e_1, e_2 across d, by
+// instrumental variables (the same four built from the mean of the gyro's samples just
+// before and just after, whose noise is independent of the sample's own):
 // |d| = -beta_u and b . e_i = -beta_i / (2 beta_u).
 GyroAccelBias gyro_accel_bias(const BodySeries& b, double from, double to);
 
