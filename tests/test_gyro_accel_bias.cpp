@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include <nlohmann/json.hpp>
 
@@ -15,7 +16,7 @@ namespace {
 
 // A disk spinning about body y with some rocking, accelerometers at +-0.03 m along x,
 // read exactly by the rigid-body law; the gyro reads w + bias.
-BodySeries spinning_disk(const Vec3& bias, double range = 0) {
+BodySeries spinning_disk(const Vec3& bias, double range = 0, double spin = 3, double swing = 2) {
   BodySeries b;
   b.mill_radius = 0.3;
   b.mill_speed_percent = 75;
@@ -24,8 +25,8 @@ BodySeries spinning_disk(const Vec3& bias, double range = 0) {
   b.accel_2.emplace();
   for (int k = 0; k < 20000; ++k) {
     const double t = k * 1e-3;
-    const Vec3 w(0.3 * std::sin(5 * t), 3 + 2 * std::sin(0.7 * t), 0.3 * std::cos(4 * t));
-    const Vec3 alpha(1.5 * std::cos(5 * t), 1.4 * std::cos(0.7 * t), -1.2 * std::sin(4 * t));
+    const Vec3 w(0.3 * std::sin(5 * t), spin + swing * std::sin(0.7 * t), 0.3 * std::cos(4 * t));
+    const Vec3 alpha(1.5 * std::cos(5 * t), 0.7 * swing * std::cos(0.7 * t), -1.2 * std::sin(4 * t));
     const Vec3 common(0.5 * std::sin(t), 9.81 * std::cos(0.3 * t), 2.0);  // gravity and the centre's acceleration
     b.gyro.t.push_back(t);
     Vec3 g = w + bias;
@@ -69,6 +70,28 @@ TEST(GyroAccelBias, ClippedGyroSamplesAreLeftOut) {
   EXPECT_LT(g.samples, 19000u);
   EXPECT_GT(g.samples, 10000u);
   EXPECT_NEAR(*g.bias[1], 0.4, 1e-8);
+}
+
+TEST(GyroAccelBias, TheGyrosNoiseIsNotReadAsABias) {
+  // White noise of 0.5 rad/s on every gyro axis (five times lab-2d's) and 0.02 m/s^2 on
+  // the accelerometers, with the gyro clipping at 5 rad/s. Least squares on the noisy
+  // gyro gave -0.04 rad/s of bias where there is none on a lab-2d run; the neighbours'
+  // instrument and the choice of samples by them leave what the noise averages to.
+  // The spin swings through both signs, as a tumbling disk's does: over a narrow band
+  // of spins the square and the spin itself are nearly collinear and the fit is loose.
+  for (const double bias : {0.0, 0.4}) {
+    BodySeries b = spinning_disk(Vec3(0, bias, 0), 0, 0.5, 4);
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (auto& w : b.gyro.v) w = (w + 0.5 * Vec3(n(rng), n(rng), n(rng))).cwiseMax(Vec3::Constant(-5)).cwiseMin(Vec3::Constant(5));
+    for (auto& a : b.accel_1->v) a += 0.02 * Vec3(n(rng), n(rng), n(rng));
+    for (auto& a : b.accel_2->v) a += 0.02 * Vec3(n(rng), n(rng), n(rng));
+    b.gyro_range = 5.0;
+    const GyroAccelBias g = gyro_accel_bias(b, 0, 1e300);
+    ASSERT_TRUE(g.error.empty()) << g.error;
+    EXPECT_NEAR(*g.bias[1], bias, 0.03) << "samples " << g.samples;
+    EXPECT_NEAR(g.baseline, 0.06, 0.002);
+  }
 }
 
 TEST(GyroAccelBias, SaysWhyWithoutOffsetsOrSensors) {
