@@ -3,8 +3,8 @@
 # thesis's 2D table (against the CORSim parameters and against the calibrated point),
 # the 3D blind check on the slice and the LIGGGHTS cases against its library.
 # Outputs under studies/diagnosis/out/ (not kept in git). About 5 h on 2 cores:
-# - the 2D blind check 63 min (its 324-run library 30 min, 16 long runs 6.5 min, 36 labs
-#   17 min, the diagnoses 9 min); seed 2's cases on its library about 27 min;
+# - the 2D blind check about 65 min (its 387-run library 31 min, 16 long runs 7 min, 36 labs
+#   17 min, the diagnoses 8 min); seeds 3 and 2 on its library about 8 min each;
 # - the calibrated point's 181-run library 40 min;
 # - the 3D blind check about 2 h 20 min (136-run library 65 min, 6 long runs of 63 s
 #   8 min, 30 labs of 63 s 42 min, the diagnoses with two confirmation runs each 22 min);
@@ -20,12 +20,19 @@ mkdir -p "$O"
 # seed 2's cases (the draw of 2026-12-22) on its library. Seed 1's cases are the ones
 # the method was developed on (docs/diagnosis.md). The docs' rows without r_outer_m, or
 # without the regime-outlier rules, came from earlier builds (git log diagnose/).
-"$M" diagnose-blind --scene scenes/lab-2d-generated.toml --cases 36 --seed 3 --p-none 0.2 --lab-duration 300 \
-    --out "$O/blind2d" -j2 --confirm-seeds 2
-"$M" diagnose-blind --scene scenes/lab-2d-generated.toml --cases 36 --seed 2 --p-none 0.2 --lab-duration 300 \
-    --out "$O/blind2d-s2" --library "$O/blind2d/library" -j2 --confirm-seeds 2
+# Since 2026-12-24 (night) the measurands hold the carried fraction, the disk's rocking and
+# the gyro's bias against the accelerometers: a fresh draw (seed 4) builds the library,
+# and seed 3's and seed 2's cases are diagnosed on it (their lab folders exported again
+# from their lab runs, so meta.toml carries the accelerometers' offsets).
+"$M" diagnose-blind --scene scenes/lab-2d-generated.toml --cases 36 --seed 4 --p-none 0.2 --lab-duration 300 \
+    --out "$O/blind2d-s4" -j2 --confirm-seeds 2
+for s in 3 2; do
+  rm -rf "$O/blind2d-s$s"/cases/*/lab
+  "$M" diagnose-blind --scene scenes/lab-2d-generated.toml --cases 36 --seed $s --p-none 0.2 --lab-duration 300 \
+      --out "$O/blind2d-s$s" --library "$O/blind2d-s4/library" -j2 --confirm-seeds 2
+done
 "$M" diagnose data/thesis/thesis-data.json#in_situ_2d --scene scenes/lab-2d-generated.toml \
-    --library "$O/blind2d/library" --out "$O/thesis2d" -j2
+    --library "$O/blind2d-s4/library" --out "$O/thesis2d" -j2
 "$M" diagnose data/thesis/thesis-data.json#in_situ_2d --scene scenes/lab-2d-generated.toml \
     --effects scenes/effects-lab-2d-calibrated.toml --library "$O/lib-cal" --out "$O/thesis2d-cal" -j2
 export MILLSIM="$M"
@@ -47,4 +54,4 @@ done
 # The full lab-3d (1,476 balls): five cases on a smaller library of its own.
 "$M" diagnose-blind --scene scenes/lab-3d.toml --effects scenes/effects-lab-3d-full.toml --cases 5 --seed 1 --p-none 0.2 \
     --lab-duration 27 --out "$O/blind3d-full" -j2 --confirm-seeds 1
-/usr/bin/python3 studies/diagnosis/summarize.py "$O/blind2d" "$O/blind2d-s2" "$O/blind3d" "$O/blind3d-full"
+/usr/bin/python3 studies/diagnosis/summarize.py "$O/blind2d-s4" "$O/blind2d-s3" "$O/blind2d-s2" "$O/blind3d" "$O/blind3d-full"
