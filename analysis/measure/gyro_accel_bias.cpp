@@ -74,29 +74,6 @@ GyroAccelBias gyro_accel_bias(const BodySeries& b, double from, double to) {
   // clips only beyond 4 sd.
   const double keep_below = gyro_top - 4 * white_noise_sd(g, from, to);
   const Vec3 top1 = tops(a1, from, to), top2 = tops(a2, from, to);
-  // The samples used: the pair's difference, the gyro at the same instant, and the
-  // gyro's neighbours on both sides (the instrument, below).
-  struct Use {
-    Vec3 df, w, wz;
-  };
-  std::vector<Use> use;
-  std::size_t j = 0;
-  for (std::size_t k = 0; k < a1.t.size(); ++k) {
-    const double t = a1.t[k];
-    if (t < from || t > to || at_top(a1.v[k], top1) || at_top(a2.v[k], top2)) continue;
-    while (j + 1 < g.t.size() && g.t[j + 1] < t) ++j;
-    if (j < 1 || j + 2 >= g.t.size() || g.t[j] > t) continue;
-    const Vec3 &w0 = g.v[j], &w1 = g.v[j + 1], &wl = g.v[j - 1], &wr = g.v[j + 2];
-    if (std::max(wl.cwiseAbs().maxCoeff(), wr.cwiseAbs().maxCoeff()) >= keep_below) continue;
-    if (std::max(w0.cwiseAbs().maxCoeff(), w1.cwiseAbs().maxCoeff()) >= gyro_top) continue;
-    const double s = (t - g.t[j]) / (g.t[j + 1] - g.t[j]);
-    use.push_back({a2.v[k] - a1.v[k], w0 + s * (w1 - w0), 0.5 * (wl + wr)});
-  }
-  out.samples = use.size();
-  if (use.size() < kMinSamples) {
-    out.error = "fewer than 100 samples with both sensors below their range";
-    return out;
-  }
   const Vec3 dh = ((*b.accel_offsets)[1] - (*b.accel_offsets)[0]).normalized();
   out.d_hat = dh;
   out.offsets_baseline = ((*b.accel_offsets)[1] - (*b.accel_offsets)[0]).norm();
@@ -122,12 +99,28 @@ GyroAccelBias gyro_accel_bias(const BodySeries& b, double from, double to) {
     const double wd = w.dot(dh);
     return Eigen::Vector4d(w.squaredNorm() - wd * wd, w.dot(e1), w.dot(e2), 1.0);
   };
+  // Every sample used adds its pair's difference, the gyro at the same instant and the
+  // gyro's neighbours on both sides (the instrument) to the normal equations.
   Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
   Eigen::Vector4d r = Eigen::Vector4d::Zero();
-  for (const Use& x : use) {
-    const Eigen::Vector4d z = regressors(x.wz);
-    A += z * regressors(x.w).transpose();
-    r += z * x.df.dot(dh);
+  std::size_t j = 0;
+  for (std::size_t k = 0; k < a1.t.size(); ++k) {
+    const double t = a1.t[k];
+    if (t < from || t > to || at_top(a1.v[k], top1) || at_top(a2.v[k], top2)) continue;
+    while (j + 1 < g.t.size() && g.t[j + 1] < t) ++j;
+    if (j < 1 || j + 2 >= g.t.size() || g.t[j] > t) continue;
+    const Vec3 &w0 = g.v[j], &w1 = g.v[j + 1], &wl = g.v[j - 1], &wr = g.v[j + 2];
+    if (std::max(wl.cwiseAbs().maxCoeff(), wr.cwiseAbs().maxCoeff()) >= keep_below) continue;
+    if (std::max(w0.cwiseAbs().maxCoeff(), w1.cwiseAbs().maxCoeff()) >= gyro_top) continue;
+    const double s = (t - g.t[j]) / (g.t[j + 1] - g.t[j]);
+    const Eigen::Vector4d z = regressors(0.5 * (wl + wr));
+    A += z * regressors(w0 + s * (w1 - w0)).transpose();
+    r += z * (a2.v[k] - a1.v[k]).dot(dh);
+    ++out.samples;
+  }
+  if (out.samples < kMinSamples) {
+    out.error = "fewer than 100 samples with both sensors below their range";
+    return out;
   }
   const Eigen::Vector4d beta = A.partialPivLu().solve(r);
   if (!(beta[0] < 0)) {
