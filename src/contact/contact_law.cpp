@@ -80,11 +80,13 @@ std::vector<std::string> contact_param_keys(const ContactLawNames& names) {
   return out;
 }
 
-ContactLaw::ContactLaw(const ContactLawNames& names, const ParamFn& param)
+ContactLaw::ContactLaw(const ContactLawNames& names, const ParamFn& param, bool fused)
     : names_(names),
       normal_(make_or_throw<NormalModel>("normal", names.normal, param)),
       tangential_(make_or_throw<TangentialModel>("tangential", names.tangential, param)),
       torque_(make_or_throw<TorqueModel>("torque", names.torque, param)),
-      rolling_(make_or_throw<RollingModel>("rolling", names.rolling, param)) {}
+      rolling_(make_or_throw<RollingModel>("rolling", names.rolling, param)) {
+  if (fused) fused_ = make_model<FusedLaw>(fused_key(names.normal, names.tangential, names.torque, names.rolling), param);
+}
 
 }  // namespace millsim

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "contact/fused_law.hpp"
 #include "contact/submodels.hpp"
 
 namespace millsim {
@@ -28,7 +29,9 @@ std::vector<std::string> contact_param_keys(const ContactLawNames& names);
 class ContactLaw {
  public:
   // Throws InputError naming the "contact.<kind>" key for an unknown model.
-  ContactLaw(const ContactLawNames& names, const ParamFn& param);
+  // fused = false keeps the sub-models' contact-by-contact path even where a fused
+  // kernel is registered (the check that both give the same bits).
+  ContactLaw(const ContactLawNames& names, const ParamFn& param, bool fused = true);
 
   void evaluate(const PairParams& p, const ContactKinematics& k, ContactHistory& h,
                 ContactForces& f) const {
@@ -37,6 +40,15 @@ class ContactLaw {
     torque_->apply(k, f);
     rolling_->apply(p, k, h, f);
   }
+  // n <= kBatch contacts at once: the selected models' fused kernel where one is
+  // registered (contact/fused_*.cpp), else evaluate() contact by contact. Same bits.
+  static constexpr int kBatch = FusedLaw::kBatch;
+  void evaluate_batch(int n, const PairParams* const* p, const ContactKinematics* k, ContactHistory* h,
+                      ContactForces* f) const {
+    if (fused_) return fused_->apply(n, p, k, h, f);
+    for (int i = 0; i < n; ++i) evaluate(*p[i], k[i], h[i], f[i]);
+  }
+  bool is_fused() const { return fused_ != nullptr; }
   const ContactLawNames& names() const { return names_; }
 
  private:
@@ -45,6 +57,7 @@ class ContactLaw {
   std::unique_ptr<TangentialModel> tangential_;
   std::unique_ptr<TorqueModel> torque_;
   std::unique_ptr<RollingModel> rolling_;
+  std::unique_ptr<FusedLaw> fused_;  // null: no kernel for this composition, or not wanted
 };
 
 }  // namespace millsim

@@ -18,12 +18,12 @@ namespace millsim {
 namespace {
 
 
-void evaluate(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, Workspace::BlockSums& sum,
-              Workspace::ContactLoad& load) {
+// Contact ci's shared kinematics record, the history it continues and its pair's parameters.
+void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, ContactKinematics& k, ContactHistory& h,
+             const PairParams*& p) {
   const Contact& c = s.contacts[ci];
   const Workspace::BodyKin& A = ws.kin[c.a];
   const Vec3 w_mill = Vec3(0, 0, s.mill_omega);
-  ContactKinematics k;
   k.n = c.normal;
   k.delta = c.delta;
   k.dt = m.dt;
@@ -56,12 +56,20 @@ void evaluate(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, W
   k.w_rel = A.w - wb;
   k.w_b = wb;
   k.wall = c.b < 0;
+  p = &m.pair(A.hot.material, mat_b);
 
   // A body pair has one entry at most, under a; distinct contacts take distinct entries.
   const int e = c.b >= 0 ? take_pair_history(s.history[c.a], c.b) : ws.match[ci];
-  ContactHistory h = e >= 0 ? s.history[c.a][e].h : ContactHistory{};
-  ContactForces f;
-  m.law->evaluate(m.pair(A.hot.material, mat_b), k, h, f);
+  h = e >= 0 ? s.history[c.a][e].h : ContactHistory{};
+}
+
+// What the law made of contact ci: its next history entry, its loads on the two
+// bodies (and the mill's parts), and its share of the step's books.
+void finish(const MillModel& m, const MillState& s, Workspace& ws, std::size_t ci, const ContactKinematics& k,
+            const ContactHistory& h, const ContactForces& f, Workspace::BlockSums& sum, Workspace::ContactLoad& load) {
+  const Contact& c = s.contacts[ci];
+  const Vec3& wa = ws.kin[c.a].w;
+  const Vec3& wb = k.w_b;
   ws.next_history.entries[ws.slot[ci]] = HistoryEntry{c.b, c.normal, h, f.e_t, f.e_r, false};
 
   const Vec3 fn = f.fn * k.n;
@@ -70,7 +78,7 @@ void evaluate(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, W
   // The tangential law dissipates at the full slip velocity, whose spin part is
   // R x f_t . w; a torque model that puts other moments on the bodies withholds
   // (or adds) the difference. What heats the bodies is what they actually lose.
-  const double d_torque = (k.ra.cross(f.ft) - f.ma_t).dot(A.w) + (-k.rb.cross(f.ft) - f.mb_t).dot(wb);
+  const double d_torque = (k.ra.cross(f.ft) - f.ma_t).dot(wa) + (-k.rb.cross(f.ft) - f.mb_t).dot(wb);
   load.heat = f.heat(m.dt) + d_torque;
   const Vec3 mn_b = -k.rb.cross(fn);
   load.moment_b = mn_b + f.mb_t - f.m_roll;
@@ -91,6 +99,29 @@ void evaluate(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, W
   b.lost_t += f.lost_t;
   b.lost_r += f.lost_r;
   b.d_torque += d_torque;
+}
+
+// Contacts [c0, c1) a batch of the law's width at a time: their kinematics and
+// histories, the law on the batch (ContactLaw::evaluate_batch), then each contact's
+// entry, books and loads in contact order, each load handed to sink(ci, load).
+template <class Sink>
+void evaluate_range(const MillModel& m, MillState& s, Workspace& ws, std::size_t c0, std::size_t c1,
+                    Workspace::BlockSums& sum, Sink&& sink) {
+  constexpr int W = ContactLaw::kBatch;
+  ContactKinematics k[W];
+  ContactHistory h[W];
+  const PairParams* p[W];
+  for (std::size_t b0 = c0; b0 < c1; b0 += W) {
+    const int n = static_cast<int>(std::min<std::size_t>(W, c1 - b0));
+    for (int l = 0; l < n; ++l) prepare(m, s, ws, b0 + l, k[l], h[l], p[l]);
+    ContactForces f[W];
+    m.law->evaluate_batch(n, p, k, h, f);
+    for (int l = 0; l < n; ++l) {
+      Workspace::ContactLoad load;
+      finish(m, s, ws, b0 + l, k[l], h[l], f[l], sum, load);
+      sink(b0 + l, load);
+    }
+  }
 }
 
 void add(Workspace::BlockSums& to, const Workspace::BlockSums& x) {
@@ -199,16 +230,15 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     };
     for_blocks_by_body(nc, kContactsPerBlock, m.threads, body_blocks, body_block,
                        [&](std::size_t k, std::size_t c0, std::size_t c1) {
-                         for (std::size_t ci = c0; ci < c1; ++ci) evaluate(m, s, ws, ci, ws.block_sums[k], ws.load[ci]);
+                         evaluate_range(m, s, ws, c0, c1, ws.block_sums[k],
+                                        [&](std::size_t ci, const Workspace::ContactLoad& l) { ws.load[ci] = l; });
                        });
   } else {
     std::fill(ws.force.begin(), ws.force.end(), Vec3::Zero());
     std::fill(ws.moment.begin(), ws.moment.end(), Vec3::Zero());
     std::fill(ws.power.begin(), ws.power.end(), 0.0);
     for_blocks(nc, kContactsPerBlock, 1, [&](std::size_t k, std::size_t c0, std::size_t c1) {
-      for (std::size_t ci = c0; ci < c1; ++ci) {
-        Workspace::ContactLoad l;
-        evaluate(m, s, ws, ci, ws.block_sums[k], l);
+      evaluate_range(m, s, ws, c0, c1, ws.block_sums[k], [&](std::size_t ci, const Workspace::ContactLoad& l) {
         if (ws.keep_loads) ws.load[ci] = l;
         const Contact& c = s.contacts[ci];
         ws.force[c.a] += l.force;
@@ -219,7 +249,7 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
           ws.moment[c.b] += l.moment_b;
           ws.power[c.b] += l.heat;
         }
-      }
+      });
     });
   }
   Workspace::BlockSums total = zero;
