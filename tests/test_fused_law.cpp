@@ -90,6 +90,16 @@ Case draw(std::mt19937_64& g, int regime) {
   return c;
 }
 
+// What a batch's forces may hold from the batch before: every field must be set anew.
+ContactForces stale() {
+  const double x = std::nan("");
+  ContactForces f;
+  f.fn = f.e_n = f.e_t = f.e_r = f.p_n = f.p_t = f.p_r = f.d_n = f.d_t = f.d_r = f.lost_t = f.lost_r = x;
+  f.ft = f.ma_t = f.mb_t = f.m_roll = Vec3(x, x, x);
+  f.sliding = true;
+  return f;
+}
+
 void compare_on_random_contacts(double no_tension, double exact) {
   const ContactLaw fused(ContactLawNames{}, params(no_tension, exact));
   const ContactLaw plain(ContactLawNames{}, params(no_tension, exact), false);
@@ -109,6 +119,7 @@ void compare_on_random_contacts(double no_tension, double exact) {
       p[l] = &c[l].p;
       k[l] = c[l].k;
       h[l] = c[l].h;
+      f[l] = stale();
     }
     fused.evaluate_batch(n, p, k, h, f);
     for (int l = 0; l < n; ++l) {

@@ -42,13 +42,19 @@ class ContactLaw {
   }
   // n <= kBatch contacts at once: the selected models' fused kernel where one is
   // registered (contact/fused_*.cpp), else evaluate() contact by contact. Same bits.
+  // Every field of f[i] is set (f may hold the last batch's values).
   static constexpr int kBatch = FusedLaw::kBatch;
   void evaluate_batch(int n, const PairParams* const* p, const ContactKinematics* k, ContactHistory* h,
                       ContactForces* f) const {
     if (fused_) return fused_->apply(n, p, k, h, f);
-    for (int i = 0; i < n; ++i) evaluate(*p[i], k[i], h[i], f[i]);
+    for (int i = 0; i < n; ++i) {
+      f[i] = ContactForces{};
+      evaluate(*p[i], k[i], h[i], f[i]);
+    }
   }
   bool is_fused() const { return fused_ != nullptr; }
+  // Whether the law reads the kinematics' r_eff and i_eff (every sub-model may).
+  bool reads_rolling_terms() const { return !fused_ || fused_->reads_rolling_terms(); }
   const ContactLawNames& names() const { return names_; }
 
  private:

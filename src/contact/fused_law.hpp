@@ -16,9 +16,12 @@ namespace millsim {
 struct FusedLaw {
   static constexpr int kBatch = 8;  // contacts per call at most
   virtual ~FusedLaw() = default;
-  // n <= kBatch contacts: p[i], k[i] in; h[i] updated; f[i] (default-constructed) set.
+  // n <= kBatch contacts: p[i], k[i] in; h[i] updated; every field of f[i] set.
   virtual void apply(int n, const PairParams* const* p, const ContactKinematics* k, ContactHistory* h,
                      ContactForces* f) const = 0;
+  // Whether it reads k.r_eff and k.i_eff (four divisions a body pair): the force stage
+  // leaves them unset for a kernel that does not.
+  virtual bool reads_rolling_terms() const = 0;
 };
 
 inline std::string fused_key(const std::string& normal, const std::string& tangential, const std::string& torque,

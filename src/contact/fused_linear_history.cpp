@@ -136,8 +136,11 @@ class LinearHistoryStandardNone final : public FusedLaw {
       r.ma_t = Vec3(o.max[l], o.may[l], o.maz[l]);
       r.mb_t = Vec3(o.mbx[l], o.mby[l], o.mbz[l]);
       h[l].xi = Vec3(o.sx[l], o.sy[l], o.sz[l]);
+      r.m_roll = Vec3::Zero();  // rolling "none"
+      r.e_r = r.p_r = r.d_r = r.lost_r = 0;
     }
   }
+  bool reads_rolling_terms() const override { return false; }
 
  private:
   bool no_tension_, exact_;

@@ -19,8 +19,8 @@ namespace {
 
 
 // Contact ci's shared kinematics record, the history it continues and its pair's parameters.
-void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, ContactKinematics& k, ContactHistory& h,
-             const PairParams*& p) {
+void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, bool rolling_terms, ContactKinematics& k,
+             ContactHistory& h, const PairParams*& p) {
   const Contact& c = s.contacts[ci];
   const Workspace::BodyKin& A = ws.kin[c.a];
   const Vec3 w_mill = Vec3(0, 0, s.mill_omega);
@@ -37,8 +37,10 @@ void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, Co
     vb = B.v + B.w.cross(k.rb);
     wb = B.w;
     k.m_eff = A.hot.mass * B.hot.mass / (A.hot.mass + B.hot.mass);
-    k.r_eff = A.hot.radius * B.hot.radius / (A.hot.radius + B.hot.radius);
-    k.i_eff = 1.0 / (1.0 / A.hot.rolling_inertia + 1.0 / B.hot.rolling_inertia);
+    if (rolling_terms) {
+      k.r_eff = A.hot.radius * B.hot.radius / (A.hot.radius + B.hot.radius);
+      k.i_eff = 1.0 / (1.0 / A.hot.rolling_inertia + 1.0 / B.hot.rolling_inertia);
+    }
     mat_b = B.hot.material;
   } else {
     // The liner's true surface velocity omega x r at the contact point.
@@ -110,11 +112,12 @@ void evaluate_range(const MillModel& m, MillState& s, Workspace& ws, std::size_t
   constexpr int W = ContactLaw::kBatch;
   ContactKinematics k[W];
   ContactHistory h[W];
+  ContactForces f[W];
   const PairParams* p[W];
+  const bool rolling_terms = m.law->reads_rolling_terms();
   for (std::size_t b0 = c0; b0 < c1; b0 += W) {
     const int n = static_cast<int>(std::min<std::size_t>(W, c1 - b0));
-    for (int l = 0; l < n; ++l) prepare(m, s, ws, b0 + l, k[l], h[l], p[l]);
-    ContactForces f[W];
+    for (int l = 0; l < n; ++l) prepare(m, s, ws, b0 + l, rolling_terms, k[l], h[l], p[l]);
     m.law->evaluate_batch(n, p, k, h, f);
     for (int l = 0; l < n; ++l) {
       Workspace::ContactLoad load;
