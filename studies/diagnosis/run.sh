@@ -4,7 +4,8 @@
 # the 3D blind check on the slice and the LIGGGHTS cases against its library.
 # Outputs under studies/diagnosis/out/ (not kept in git). About 5 h on 2 cores:
 # - the 2D blind check about 65 min (its 387-run library 31 min, 16 long runs 7 min, 36 labs
-#   17 min, the diagnoses 8 min); seeds 3 and 2 on its library about 8 min each;
+#   17 min, the diagnoses 8 min); seeds 3 and 2 on its library about 8 min each, seed 5
+#   (fresh, its 36 labs made too) about 25 min;
 # - the calibrated point's 181-run library 40 min;
 # - the 3D blind check about 2 h 20 min (136-run library 65 min, 6 long runs of 63 s
 #   8 min, 30 labs of 63 s 42 min, the diagnoses with two confirmation runs each 22 min);
@@ -26,7 +27,8 @@ mkdir -p "$O"
 # from their lab runs, so meta.toml carries the accelerometers' offsets).
 "$M" diagnose-blind --scene scenes/lab-2d-generated.toml --cases 36 --seed 4 --p-none 0.2 --lab-duration 300 \
     --out "$O/blind2d-s4" -j2 --confirm-seeds 2
-for s in 3 2; do
+# Seed 5 (2026-12-25) is the draw that informed nothing: diagnosed on that library as it was.
+for s in 3 2 5; do
   rm -rf "$O/blind2d-s$s"/cases/*/lab
   "$M" diagnose-blind --scene scenes/lab-2d-generated.toml --cases 36 --seed $s --p-none 0.2 --lab-duration 300 \
       --out "$O/blind2d-s$s" --library "$O/blind2d-s4/library" -j2 --confirm-seeds 2
