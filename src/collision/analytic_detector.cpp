@@ -10,7 +10,6 @@
 // contact its two ends exactly, where GJK's manifolds rock it from end to end
 // (tests/test_cylinder_contact.cpp).
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
@@ -205,11 +204,12 @@ class AnalyticDetector final : public CollisionDetector {
     b.merged = merged;
   }
 
-  // Whether two listed bodies, d2 = |x_p - x_q|^2 apart with bounding radii summing to rr, touch.
-  static bool overlap(double d2, double rr) { return !(d2 >= rr * rr || d2 == 0); }
   // Out is RawContact points, or (spheres only) Contacts: one point a pair, the same values.
   template <class Out>
-  void emit(const Packed& p, const Packed& q, const Vec3& d, double d2, double rr, std::vector<Out>& out) const {
+  void touch(const Packed& p, const Packed& q, std::vector<Out>& out) const {
+    const Vec3 d = p.x - q.x;
+    const double d2 = d.squaredNorm(), rr = p.r + q.r;
+    if (d2 >= rr * rr || d2 == 0) return;
     if constexpr (std::is_same_v<Out, RawContact>) {
       if (has_cylinders_) return touch_general(p.id, q.id, out);
     }
@@ -392,34 +392,10 @@ class AnalyticDetector final : public CollisionDetector {
     for (const auto& f : found) cand_.insert(cand_.end(), f.begin(), f.end());
   }
 
-  // A body's listed neighbours eight at a time: the distances first, then the pairs that
-  // touch, in list order. Whether a listed pair touches (the list holds the skin's pairs
-  // too) follows no pattern a branch predictor learns; the bit loop branches once per
-  // touching pair instead of once per listed pair.
   template <class Out>
   void pairs(std::size_t p0, std::size_t p1, std::vector<Out>& out) const {
-    constexpr std::uint32_t W = 8;
-    for (std::size_t p = p0; p < p1; ++p) {
-      const Packed& P = packed_[p];
-      const std::uint32_t k1 = pair_start_[p + 1];
-      for (std::uint32_t k = pair_start_[p]; k < k1; k += W) {
-        const std::uint32_t n = std::min(W, k1 - k);
-        Vec3 d[W];
-        double d2[W], rr[W];
-        unsigned hits = 0;
-        for (std::uint32_t l = 0; l < n; ++l) {
-          const Packed& Q = packed_[pair_q_[k + l]];
-          d[l] = P.x - Q.x;
-          d2[l] = d[l].squaredNorm();
-          rr[l] = P.r + Q.r;
-          hits |= static_cast<unsigned>(overlap(d2[l], rr[l])) << l;
-        }
-        for (; hits; hits &= hits - 1) {
-          const int l = std::countr_zero(hits);
-          emit(P, packed_[pair_q_[k + l]], d[l], d2[l], rr[l], out);
-        }
-      }
-    }
+    for (std::size_t p = p0; p < p1; ++p)
+      for (std::uint32_t k = pair_start_[p]; k < pair_start_[p + 1]; ++k) touch(packed_[p], packed_[pair_q_[k]], out);
   }
 
   void large_pairs(std::vector<RawContact>& out) const {

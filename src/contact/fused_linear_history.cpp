@@ -110,9 +110,6 @@ class LinearHistoryStandardNone final : public FusedLaw {
   void apply(int n, const PairParams* const* p, const ContactKinematics* k, ContactHistory* h,
              ContactForces* f) const override {
     In in;
-    // Neighbouring contacts mostly join bodies of one kind: their dashpots are the last lane's.
-    const PairParams* last_p = nullptr;
-    double last_m = 0, last_dt = 0, last_cn = 0, last_ct = 0;
     // Lanes past n repeat lane 0: every lane then computes ordinary numbers.
     for (int l = 0; l < W; ++l) {
       const int j = l < n ? l : 0;
@@ -124,12 +121,8 @@ class LinearHistoryStandardNone final : public FusedLaw {
       in.ax[l] = q.ra.x(), in.ay[l] = q.ra.y(), in.az[l] = q.ra.z();
       in.bx[l] = q.rb.x(), in.by[l] = q.rb.y(), in.bz[l] = q.rb.z();
       in.kn[l] = pp.kn, in.kt[l] = pp.kt, in.mu[l] = pp.mu;
-      if (&pp != last_p || q.m_eff != last_m || q.dt != last_dt) {
-        last_p = &pp, last_m = q.m_eff, last_dt = q.dt;
-        last_cn = dashpot(pp.zeta_n, q.m_eff, pp.kn, q.dt, exact_);
-        last_ct = dashpot(pp.zeta_t, q.m_eff, pp.kt, q.dt, exact_);
-      }
-      in.cn[l] = last_cn, in.ct[l] = last_ct;
+      in.cn[l] = dashpot(pp.zeta_n, q.m_eff, pp.kn, q.dt, exact_);
+      in.ct[l] = dashpot(pp.zeta_t, q.m_eff, pp.kt, q.dt, exact_);
       in.xx[l] = h[j].xi.x(), in.xy[l] = h[j].xi.y(), in.xz[l] = h[j].xi.z();
     }
     Out o;
