@@ -32,11 +32,12 @@ find_package(nlohmann_json 3.10 REQUIRED)
 file(GLOB_RECURSE MILLSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 add_library(millsim_core OBJECT ${MILLSIM_SOURCES})
 millsim_pch(millsim_core)
-# The fused contact kernels vectorise only without errno (for the square roots) and without
+# The fused contact kernels and the balls' lanes vectorise only without errno (for the square roots) and without
 # trapping math (for the selects between values computed on every lane). Neither changes
 # a value IEEE arithmetic gives: they let the compiler ignore the floating-point flags, which
 # millsim never reads (contact/fused_law.hpp; tests/test_fused_law.cpp checks the bits).
-set_source_files_properties(${CMAKE_SOURCE_DIR}/src/contact/fused_linear_history.cpp PROPERTIES
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/contact/fused_linear_history.cpp
+                            ${CMAKE_SOURCE_DIR}/src/dynamics/ball_lanes.cpp PROPERTIES
                             COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math" SKIP_PRECOMPILE_HEADERS ON)
 target_include_directories(millsim_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(millsim_core PUBLIC MILLSIM_VERSION="${PROJECT_VERSION}"

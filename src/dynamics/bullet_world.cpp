@@ -8,6 +8,7 @@
 #include "collision/bullet_convert.hpp"
 #include "collision/mesh_bvh.hpp"
 #include "core/parallel.hpp"
+#include "dynamics/ball_lanes.hpp"
 #include "dynamics/rigid_rotation.hpp"
 #include "io/atomic_text.hpp"
 
@@ -104,54 +105,72 @@ void advance(btRigidBody& b, std::size_t i, btScalar dt, TickIo& io) {
   io.last_w[i] = s.w[i];
 }
 
-// A ball's tick from a packed copy of what Bullet's routines read, in the order they
+// Up to eight balls' ticks from a packed copy of what Bullet's routines read, in the order they
 // read it: applyCentralForce and applyTorque on cleared sums, integrateVelocities
 // (btRigidBody.cpp: v += F (1/m dt), w += (I_w^-1 M) dt, the clamp at pi/2 per tick),
 // then btTransformUtil::integrateTransform's exponential map (btTransformUtil.h) and the
 // basis it makes. The operations are Bullet's, on the same operands, so the bytes are
 // the ones Bullet's own per-body path gives (BulletWorld.ThePackedBallUpdateIsBulletsToTheBit).
 // Saved: the walk over 1.3 kB btRigidBodies, and integrateTransform's conversion of the
-// basis back to the quaternion the last tick already had (orn0 below).
+// basis back to the quaternion the last tick already had (orn0 below). Eight balls go
+// through the arithmetic side by side (ball_lanes.hpp), the sine and cosine between.
 // A ball's world inertia is set when its pose is set (setCenterOfMassTransform's
 // updateInertiaTensor) and left as it is after: R I R^T of a ball is I.
-void update_ball(btRigidBody& b, std::size_t i, btScalar dt, TickIo& io) {
+void update_balls(btCollisionObject* const* bodies, const std::size_t* idx, int n, btScalar dt, TickIo& io) {
+  constexpr int W = BallLanes::W;
   MillState& s = *io.state;
-  if (s.x[i] != io.last_x[i] || s.q[i].coeffs() != io.last_q[i].coeffs()) {
-    // Posed from outside (the first tick, a test, a start file): Bullet sets the pose
-    // and its world inertia, and the packed copy takes both from it.
-    b.setCenterOfMassTransform(btTransform(to_bt(s.q[i]), to_bt(s.x[i])));
-    b.getWorldTransform().getBasis().getRotation(io.orn0[i]);
-    io.inv_inertia[i] = b.getInvInertiaTensorWorld();
+  BallLanes L;
+  L.dt = dt;
+  L.half_pi = SIMD_HALF_PI;
+  L.epsilon = SIMD_EPSILON;
+  L.angular_threshold = ANGULAR_MOTION_THRESHOLD;
+  // Lanes past n repeat lane 0: every lane then computes ordinary numbers.
+  for (int l = 0; l < W; ++l) {
+    const std::size_t i = idx[l < n ? l : 0];
+    if (l < n && (s.x[i] != io.last_x[i] || s.q[i].coeffs() != io.last_q[i].coeffs())) {
+      // Posed from outside (the first tick, a test, a start file): Bullet sets the pose
+      // and its world inertia, and the packed copy takes both from it.
+      btRigidBody& b = *static_cast<btRigidBody*>(bodies[i]);
+      b.setCenterOfMassTransform(btTransform(to_bt(s.q[i]), to_bt(s.x[i])));
+      b.getWorldTransform().getBasis().getRotation(io.orn0[i]);
+      io.inv_inertia[i] = b.getInvInertiaTensorWorld();
+    }
+    const btVector3 force = btVector3(0, 0, 0) + (to_bt(io.force[i]) + io.weight[i]);
+    const btVector3 torque = btVector3(0, 0, 0) + to_bt(io.moment[i]);
+    L.fx[l] = force.x(), L.fy[l] = force.y(), L.fz[l] = force.z();
+    L.tx[l] = torque.x(), L.ty[l] = torque.y(), L.tz[l] = torque.z();
+    L.vx[l] = s.v[i].x(), L.vy[l] = s.v[i].y(), L.vz[l] = s.v[i].z();
+    L.wx[l] = s.w[i].x(), L.wy[l] = s.w[i].y(), L.wz[l] = s.w[i].z();
+    L.px[l] = s.x[i].x(), L.py[l] = s.x[i].y(), L.pz[l] = s.x[i].z();
+    L.im[l] = io.inv_mass[i];
+    const btMatrix3x3& M = io.inv_inertia[i];
+    L.i00[l] = M[0].x(), L.i01[l] = M[0].y(), L.i02[l] = M[0].z();
+    L.i10[l] = M[1].x(), L.i11[l] = M[1].y(), L.i12[l] = M[1].z();
+    L.i20[l] = M[2].x(), L.i21[l] = M[2].y(), L.i22[l] = M[2].z();
+    const btQuaternion& o = io.orn0[i];
+    L.ox[l] = o.x(), L.oy[l] = o.y(), L.oz[l] = o.z(), L.ow[l] = o.w();
   }
-  const btVector3 force = btVector3(0, 0, 0) + (to_bt(io.force[i]) + io.weight[i]);
-  const btVector3 torque = btVector3(0, 0, 0) + to_bt(io.moment[i]);
-  btVector3 v = to_bt(s.v[i]), w = to_bt(s.w[i]);
-  v += force * (io.inv_mass[i] * dt);
-  w += io.inv_inertia[i] * torque * dt;
-  const btScalar speed = w.length();
-  if (speed * dt > SIMD_HALF_PI) w *= (SIMD_HALF_PI / dt) / speed;
-
-  const btVector3 x = to_bt(s.x[i]) + v * dt;
-  const btScalar angle2 = w.length2();
-  btScalar angle = angle2 > SIMD_EPSILON ? btSqrt(angle2) : btScalar(0);
-  if (angle * dt > ANGULAR_MOTION_THRESHOLD) angle = ANGULAR_MOTION_THRESHOLD / dt;
-  const btVector3 axis = angle < btScalar(0.001)
-                             ? w * (btScalar(0.5) * dt - (dt * dt * dt) * (btScalar(0.020833333333)) * angle * angle)
-                             : w * (btSin(btScalar(0.5) * angle * dt) / angle);
-  btQuaternion turn = btQuaternion(axis.x(), axis.y(), axis.z(), btCos(angle * dt * btScalar(0.5))) * io.orn0[i];
-  turn.safeNormalize();
-  if (turn.length2() > SIMD_EPSILON) {
-    io.turn[i] = turn;
-    btMatrix3x3(turn).getRotation(io.orn0[i]);  // the basis Bullet stores, as the next tick reads it
+  ball_lanes_velocities(L);
+  for (int l = 0; l < W; ++l) {
+    L.sin_v[l] = l < n ? btSin(L.arg_sin[l]) : L.sin_v[0];
+    L.cos_v[l] = l < n ? btCos(L.arg_cos[l]) : L.cos_v[0];
   }
-  s.x[i] = from_bt(x);
-  s.q[i] = from_bt(io.orn0[i]);
-  s.v[i] = from_bt(v);
-  s.w[i] = from_bt(w);
-  io.last_x[i] = s.x[i];
-  io.last_v[i] = s.v[i];
-  io.last_q[i] = s.q[i];
-  io.last_w[i] = s.w[i];
+  ball_lanes_attitude(L);
+  for (int l = 0; l < n; ++l) {
+    const std::size_t i = idx[l];
+    if (L.ok[l] != 0) {
+      io.turn[i] = btQuaternion(L.qx[l], L.qy[l], L.qz[l], L.qw[l]);
+      io.orn0[i] = btQuaternion(L.nx[l], L.ny[l], L.nz[l], L.nw[l]);  // the basis Bullet stores, as the next tick reads it
+    }
+    s.x[i] = Vec3(L.px[l], L.py[l], L.pz[l]);
+    s.q[i] = from_bt(io.orn0[i]);
+    s.v[i] = Vec3(L.vx[l], L.vy[l], L.vz[l]);
+    s.w[i] = Vec3(L.wx[l], L.wy[l], L.wz[l]);
+    io.last_x[i] = s.x[i];
+    io.last_v[i] = s.v[i];
+    io.last_q[i] = s.q[i];
+    io.last_w[i] = s.w[i];
+  }
 }
 
 // With no constraints and no manifolds, the only job Bullet's discrete world gives
@@ -173,15 +192,19 @@ class BodyUpdate final : public btConstraintSolver {
     const btScalar dt = info.m_timeStep;
     // Each body on its own: any split over threads gives the same bytes.
     for_blocks(static_cast<std::size_t>(n), kBodiesPerBlock, io->threads, [&](std::size_t, std::size_t i0, std::size_t i1) {
+      std::size_t balls[BallLanes::W];
+      int nb = 0;
       for (std::size_t i = i0; i < i1; ++i) {
-        btRigidBody& b = *static_cast<btRigidBody*>(bodies[i]);
         if (io->packed[i]) {
-          update_ball(b, i, dt, *io);
+          balls[nb++] = i;
+          if (nb == BallLanes::W) update_balls(bodies, balls, nb, dt, *io), nb = 0;
           continue;
         }
+        btRigidBody& b = *static_cast<btRigidBody*>(bodies[i]);
         update_velocity(b, i, dt);
         advance(b, i, dt, *io);
       }
+      if (nb > 0) update_balls(bodies, balls, nb, dt, *io);
     });
     io->mirror_stale = true;
     return 0;
