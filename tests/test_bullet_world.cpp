@@ -20,6 +20,7 @@
 #include "dynamics/bullet_world.hpp"
 #include "dynamics/initial_state.hpp"
 #include "fixtures.hpp"
+#include "same_run.hpp"
 #include "scene/load_scene.hpp"
 
 namespace millsim::test {
@@ -114,11 +115,7 @@ TEST(BulletWorld, TheWorldSerialisesToBulletsFormat) {
   EXPECT_THROW(ws.world->serialize("/nonexistent-dir/w.bullet"), std::runtime_error);
 }
 
-template <class V>
-bool same_bytes(const std::vector<V>& x, const std::vector<V>& y) {
-  return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(V)) == 0;
-}
-
+using test::same_bytes;  // the vectors' (same_run.hpp), beside this overload
 bool same_bytes(const btVector3& a, const btVector3& b) { return std::memcmp(&a, &b, 3 * sizeof(btScalar)) == 0; }
 
 TEST(BulletWorld, ThePackedBallUpdateIsBulletsToTheBit) {

@@ -15,6 +15,7 @@
 #include "dynamics/step.hpp"
 #include "dynamics/workspace.hpp"
 #include "scene/load_scene.hpp"
+#include "same_run.hpp"
 
 namespace millsim::test {
 namespace {
@@ -153,32 +154,16 @@ TEST(FusedLaw, OnlyTheDefaultCompositionHasAKernel) {
   EXPECT_FALSE(scaled.is_fused());
 }
 
-struct Run {
-  MillState s;
-  double torque_sum = 0;
-};
-
-Run run(const std::string& scene, bool fused, int steps) {
+Stepped run(const std::string& scene, bool fused, int steps) {
   MillModel m = load_scene(std::string(MILLSIM_SOURCE_DIR) + "/scenes/" + scene,
                            {"simulation.settle_time=0.05", "drive.ramp_time=0"});
   EXPECT_TRUE(m.law->is_fused());
   if (!fused) m.law = std::make_shared<ContactLaw>(m.law->names(), params(0, 1), false);
-  Run r{initial_state(m)};
-  Workspace ws(m);
-  for (int i = 0; i < steps; ++i) {
-    step(m, r.s, ws);
-    r.torque_sum += r.s.mill_torque;
-  }
-  return r;
-}
-
-template <class V>
-bool same_bytes(const std::vector<V>& x, const std::vector<V>& y) {
-  return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(V)) == 0;
+  return run_steps(m, steps);
 }
 
 void expect_same_run(const char* scene, int steps) {
-  const Run a = run(scene, true, steps), b = run(scene, false, steps);
+  const Stepped a = run(scene, true, steps), b = run(scene, false, steps);
   EXPECT_GT(a.s.contacts.size(), 20u);
   EXPECT_TRUE(same_bytes(a.s.x, b.s.x));
   EXPECT_TRUE(same_bytes(a.s.v, b.s.v));

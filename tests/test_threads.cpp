@@ -15,6 +15,7 @@
 #include "dynamics/step.hpp"
 #include "dynamics/workspace.hpp"
 #include "scene/load_scene.hpp"
+#include "same_run.hpp"
 
 namespace millsim::test {
 namespace {
@@ -82,27 +83,13 @@ TEST(NeighbourList, FindsEveryContactAFreshSearchFindsOnLab2dsCylinders) {
   EXPECT_LT(builds, static_cast<std::uint64_t>(steps / 5));
 }
 
-struct Outcome {
-  MillState s;
-  double torque_sum = 0;
-};
+using Outcome = Stepped;
 
 Outcome run_with_threads(const std::string& path, int threads, int steps) {
   const MillModel m = load_scene(path, {"simulation.settle_time=0.05", "drive.ramp_time=0",
                                         "simulation.threads=" + std::to_string(threads)});
   EXPECT_EQ(m.threads, threads);
-  Outcome o{initial_state(m)};
-  Workspace ws(m);
-  for (int k = 0; k < steps; ++k) {
-    step(m, o.s, ws);
-    o.torque_sum += o.s.mill_torque;
-  }
-  return o;
-}
-
-template <class V>
-bool same_bytes(const std::vector<V>& x, const std::vector<V>& y) {
-  return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(V)) == 0;
+  return run_steps(m, steps);
 }
 
 void expect_identical(const Outcome& one, const Outcome& other) {
