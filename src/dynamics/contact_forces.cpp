@@ -1,6 +1,8 @@
 // Stage 2: for each contact, the shared kinematics record, the history carried
 // from the last step, the contact law, and the forces and moments booked on
-// both bodies, on the mill as a whole and on each of its parts.
+// both bodies, on the mill as a whole and on each of its parts. The law sees
+// eight contacts at a time (ContactLaw::evaluate_batch: a fused kernel where the
+// composition has one); everything booked is still booked contact by contact.
 //
 // Threads: the contacts are evaluated block by block (each writes only its own
 // contact, its own next history entry and its block's partial sums), then each
