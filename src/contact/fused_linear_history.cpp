@@ -14,6 +14,7 @@
 #include "contact/dashpot.hpp"
 #include "contact/fused_law.hpp"
 #include "contact/registry.hpp"
+#include "core/lane_clones.hpp"
 
 namespace millsim {
 namespace {
@@ -33,18 +34,12 @@ struct Out {
   alignas(64) double sliding[W];
 };
 
-// The lanes, compiled for the machine's widest vectors where it has them (one build
-// serves every x86-64 machine: the loader picks the clone). Every clone performs the
-// same IEEE operations, and -ffp-contract=off forbids fusing them, so each gives the
-// same bits as the others and as the sub-models.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#endif
-void lanes(const In& __restrict i, Out& __restrict o, bool no_tension) {
+// The lanes, for the machine's widest vectors (core/lane_clones.hpp). Every select
+// picks between values computed on every lane: the compiler may not move arithmetic
+// into one arm (it could raise a floating-point flag).
+MILLSIM_LANE_CLONES void lanes(const In& __restrict i, Out& __restrict o, bool no_tension) {
   for (int l = 0; l < W; ++l) {
     // normal_linear.cpp
-    // Every select below picks between values computed on every lane: the compiler
-    // may not move arithmetic into one arm (it could raise a floating-point flag).
     const double fn_raw = i.kn[l] * i.de[l] - i.cn[l] * i.vn[l];
     const double fnl = no_tension & (fn_raw < 0) ? 0.0 : fn_raw;
     o.fn[l] = fnl;
@@ -100,7 +95,6 @@ void lanes(const In& __restrict i, Out& __restrict o, bool no_tension) {
     o.mby[l] = -(i.bz[l] * hx - i.bx[l] * hz);
     o.mbz[l] = -(i.bx[l] * hy - i.by[l] * hx);
   }
-
 }
 
 class LinearHistoryStandardNone final : public FusedLaw {

@@ -10,15 +10,11 @@
 
 #include <cmath>
 
+#include "core/lane_clones.hpp"
+
 namespace millsim {
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define MILLSIM_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define MILLSIM_CLONES
-#endif
-
-MILLSIM_CLONES void ball_lanes_velocities(BallLanes& __restrict b) {
+MILLSIM_LANE_CLONES void ball_lanes_velocities(BallLanes& __restrict b) {
   constexpr int W = BallLanes::W;
   const double dt = b.dt, half_pi = b.half_pi, eps = b.epsilon, amt = b.angular_threshold;
   for (int l = 0; l < W; ++l) {
@@ -49,7 +45,7 @@ MILLSIM_CLONES void ball_lanes_velocities(BallLanes& __restrict b) {
   }
 }
 
-MILLSIM_CLONES void ball_lanes_attitude(BallLanes& __restrict b) {
+MILLSIM_LANE_CLONES void ball_lanes_attitude(BallLanes& __restrict b) {
   constexpr int W = BallLanes::W;
   const double dt = b.dt, eps = b.epsilon;
   for (int l = 0; l < W; ++l) {
