@@ -308,10 +308,14 @@ class BodyBlock {
 }  // namespace
 
 struct BulletWorld::Impl {
-  explicit Impl(const DriveModel& d) : motion(d, time) {}
+  Impl(const DriveModel& d, std::size_t objects) : broadphase(static_cast<int>(objects)), motion(d, time) {}
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
+  // The broadphase never pairs a body (group and mask 0, below): it only holds a proxy
+  // for each. A dynamic tree would insert each new body's box beside the others, and
+  // bodies are added before they are placed, all at one point: the tree degenerates
+  // into a chain, O(N^2), minutes at 100,000 balls. The simple broadphase appends.
+  btSimpleBroadphase broadphase;
   BodyUpdate solver;
   MillDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
@@ -339,7 +343,7 @@ struct BulletWorld::Impl {
   }
 };
 
-BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>(m.drive)) {
+BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>(m.drive, m.bodies.size() + m.parts.size() + 1)) {
   Impl& w = *impl_;
   w.world.setGravity(to_bt(m.gravity));
   w.world.setWorldUserInfo(&w);
