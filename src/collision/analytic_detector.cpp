@@ -418,6 +418,13 @@ class AnalyticDetector final : public CollisionDetector {
         const std::array<Vec3, 3>& tri = part.triangles[t];
         const Vec3& n = part.bvh->normals()[t];
         if (!pr.cylinder) {
+          // Most candidates are within the skin, not touching, or face away: the plane's
+          // distance rules them out before the closest point is sought. The margin, far
+          // above the rounding of a normal (even a sliver's) and far below any overlap,
+          // leaves every decision the closest point would make to it.
+          const Vec3 u = c - tri[0];
+          const double side = u.dot(n), margin = 1e-7 * (u.cwiseAbs().sum() + pr.r);
+          if (side <= -margin || side >= pr.r + margin) continue;
           sphere_triangle(c, pr.r, a, b, tri, n, rot_, out);
           continue;
         }

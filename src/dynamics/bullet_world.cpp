@@ -404,8 +404,6 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>(m.dr
   w.io.turn.resize(m.bodies.size());
   w.io.orn0.resize(m.bodies.size());
   w.io.inv_inertia.resize(m.bodies.size());
-  force.assign(m.bodies.size(), Vec3::Zero());
-  moment = force;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   w.io.last_x.assign(m.bodies.size(), Vec3::Constant(nan));
   w.io.last_v = w.io.last_w = w.io.last_x;
@@ -434,8 +432,9 @@ void BulletWorld::tick(const MillModel& m, MillState& s, PreTick pre_tick, void*
   w.omega = m.drive.omega_at(s.time);
   w.pre = pre_tick;
   w.user = user;
-  w.io.force = force.data();
-  w.io.moment = moment.data();
+  if (!force || !moment) throw std::logic_error("BulletWorld::tick: no force and moment arrays handed over");
+  w.io.force = force;
+  w.io.moment = moment;
   w.io.state = &s;
   w.world.stepSimulation(m.dt, 0);  // one internal tick of exactly dt
   w.pre = nullptr;

@@ -33,9 +33,11 @@ class BulletWorld {
   // integrates every body; s then holds the new poses and velocities.
   void tick(const MillModel& m, MillState& s, PreTick pre_tick, void* user);
 
-  // What the contact layer hands each body for the tick (N, N m, world), without
-  // its weight, which Bullet adds from its gravity.
-  std::vector<Vec3> force, moment;
+  // What the contact layer hands each body for the tick (N, N m, world, one per body),
+  // without its weight, which Bullet adds from its gravity. The caller's arrays, read
+  // in place (a copy was 48 bytes a body written and read again each tick).
+  const Vec3* force = nullptr;
+  const Vec3* moment = nullptr;
 
   // Writes the world (bodies, shapes, the mill's kinematic parts) in Bullet's own
   // .bullet format, readable by btBulletWorldImporter; throws std::runtime_error on failure.

@@ -35,21 +35,20 @@ void hand_forces_to_bullet(const MillModel& m, const MillState& s, Workspace& ws
   for_blocks(m.bodies.size(), kBodiesPerBlock, m.threads, [&](std::size_t blk, std::size_t i0, std::size_t i1) {
     double kick = 0;
     for (std::size_t i = i0; i < i1; ++i) {
-      const BodyModel& b = m.bodies[i];
       Vec3 f = ws.force[i];
       const Vec3& torque = ws.moment[i];
-      ws.world->force[i] = f;
-      ws.world->moment[i] = torque;
       if (m.planar) f.z() = 0;
-      kick += 0.5 * dt * dt * (f.squaredNorm() / b.mass - b.mass * g2);
+      const double mass = ws.hot[i].mass;  // the packed copy: the 300-byte BodyModel is cold
+      kick += 0.5 * dt * dt * (f.squaredNorm() / mass - mass * g2);
+      if (!m.planar && ws.isotropic[i]) {
+        kick += 0.5 * dt * dt * torque.squaredNorm() / ws.ball_inertia[i];
+        continue;
+      }
+      const BodyModel& b = m.bodies[i];
       if (m.planar) {
         const Vec3 ez_p = s.q[i].conjugate() * Vec3::UnitZ();
         const double izz = ez_p.dot(b.principal.cwiseProduct(ez_p));
         kick += 0.5 * dt * dt * torque.z() * torque.z() / izz;
-        continue;
-      }
-      if (ws.isotropic[i]) {
-        kick += 0.5 * dt * dt * torque.squaredNorm() / b.principal.x();
         continue;
       }
       const Vec3 mb = s.q[i].conjugate() * torque;  // principal frame

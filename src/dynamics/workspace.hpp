@@ -104,6 +104,7 @@ struct Workspace {
   // kick's partial sums per block of bodies.
   std::vector<int> asymmetric;
   std::vector<char> isotropic;  // per body: equal principal moments (a sphere)
+  std::vector<double> ball_inertia;  // per body: its first principal moment (a sphere's every one)
   std::vector<double> spin_after_kick, kick_sums;
   StageTimes times;
 };
