@@ -188,9 +188,12 @@ MillState initial_state(const MillModel& m) {
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   const double factor = m.placement.random ? 1.12 : 1.02;
 
+  // The bodies placed so far, in the order placed (a walk over all n for each of n sites
+  // took minutes at 100,000 balls; the test is the same, so is the result).
+  std::vector<std::size_t> placed_ids;
   auto clear_of_placed = [&](const Vec3& p, double r) {
-    for (std::size_t j = 0; j < n; ++j)
-      if (placed[j] && (pos[j] - p).norm() < r + m.bodies[j].bounding_radius() + 1e-4) return false;
+    for (const std::size_t j : placed_ids)
+      if ((pos[j] - p).norm() < r + m.bodies[j].bounding_radius() + 1e-4) return false;
     return true;
   };
   // Bodies whose position is given: by the start file first, else by the scene.
@@ -201,6 +204,7 @@ MillState initial_state(const MillModel& m) {
     if (!from_file && !b.start) continue;
     pos[i] = from_file ? st.x[i - st.first] : *b.start;
     placed[i] = true;
+    placed_ids.push_back(i);
     const Quat q_body = from_file && !st.q.empty() ? st.q[i - st.first] : placed_orientation(b);
     given.push_back(Given{static_cast<int>(i), pos[i], q_body * Vec3::UnitY(), b.radius,
                           b.shape == Shape::Cylinder ? 0.5 * b.length : 0.0, b.shape == Shape::Cylinder});
@@ -219,6 +223,7 @@ MillState initial_state(const MillModel& m) {
     const std::size_t pick = std::min<std::size_t>(free.size(), 12);
     pos[i] = free[std::uniform_int_distribution<std::size_t>(0, pick - 1)(rng)];
     placed[i] = true;
+    placed_ids.push_back(i);
   }
   if (m.charge_count > 0) {
     const BodyModel& b = m.bodies[0];
