@@ -74,7 +74,7 @@ void finish(const MillModel& m, const MillState& s, Workspace& ws, std::size_t c
   const Contact& c = s.contacts[ci];
   const Vec3& wa = ws.kin[c.a].w;
   const Vec3& wb = k.w_b;
-  ws.next_history.entries[ws.slot[ci]] = HistoryEntry{c.b, c.normal, h, f.e_t, f.e_r, false};
+  ws.next_history.entries[ws.slot[ci]] = HistoryEntry{c.b, false, c.normal, h, f.e_t, f.e_r};
 
   const Vec3 fn = f.fn * k.n;
   load.force = fn + f.ft;

@@ -21,13 +21,15 @@ struct Contact {
 };
 
 // Memory of one contact, kept with body a between steps.
+// The partner and the flag side by side: 96 bytes, where the flag last made it 104.
 struct HistoryEntry {
   int b = 0;
+  bool taken = false;          // set while the next step matches its contacts, one entry to one contact
   Vec3 normal = Vec3::Zero();  // last normal: matches mesh contacts across triangles
   ContactHistory h;
   double e_t = 0, e_r = 0;     // J its springs hold: released to the books if no contact takes it
-  bool taken = false;          // set while the next step matches its contacts, one entry to one contact
 };
+static_assert(sizeof(HistoryEntry) == 96);
 
 // The contacts' memory grouped by body a, as one compressed table: body i's entries
 // are entries[start[i] .. start[i+1]). The force stage writes the next step's table
