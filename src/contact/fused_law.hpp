@@ -13,12 +13,40 @@
 
 namespace millsim {
 
+// A batch of contacts as a fused kernel reads it, one array per quantity (lanes side
+// by side), and what it writes: the force stage fills these directly (no per-contact
+// ContactKinematics or ContactForces between). The fields are ContactKinematics',
+// ContactHistory's and ContactForces' of the same names; a kernel that needs more (a
+// rolling law's w_rel, r_eff, mr) adds them here and where the force stage fills them.
+struct FusedIn {
+  static constexpr int W = 8;
+  alignas(64) double nx[W], ny[W], nz[W], delta[W], vn[W], vtx[W], vty[W], vtz[W];
+  alignas(64) double rax[W], ray[W], raz[W], rbx[W], rby[W], rbz[W];
+  alignas(64) double m_eff[W], dt[W], xix[W], xiy[W], xiz[W];  // xi: the spring carried in
+  alignas(64) double mrx[W], mry[W], mrz[W];                   // mr: the rolling spring carried in
+  const PairParams* p[W];
+};
+struct FusedOut {
+  static constexpr int W = FusedIn::W;
+  alignas(64) double fn[W], e_n[W], p_n[W], d_n[W];
+  alignas(64) double ftx[W], fty[W], ftz[W], e_t[W], p_t[W], d_t[W], lost_t[W];
+  alignas(64) double xix[W], xiy[W], xiz[W];  // the spring carried out
+  alignas(64) double matx[W], maty[W], matz[W], mbtx[W], mbty[W], mbtz[W];
+  alignas(64) double mrollx[W], mrolly[W], mrollz[W], e_r[W], p_r[W], d_r[W], lost_r[W];
+  alignas(64) double mrx[W], mry[W], mrz[W];  // the rolling spring carried out (in, if the law has none)
+  alignas(64) double sliding[W];              // 1 or 0
+};
+
 struct FusedLaw {
-  static constexpr int kBatch = 8;  // contacts per call at most
+  static constexpr int kBatch = FusedIn::W;  // contacts per call at most
   virtual ~FusedLaw() = default;
-  // n <= kBatch contacts: p[i], k[i] in; h[i] updated; every field of f[i] set.
-  virtual void apply(int n, const PairParams* const* p, const ContactKinematics* k, ContactHistory* h,
-                     ContactForces* f) const = 0;
+  // n <= kBatch contacts: lanes [0, n) of in hold them (the kernel fills the others);
+  // every field of lanes [0, n) of out is set.
+  virtual void apply_lanes(int n, FusedIn& in, FusedOut& out) const = 0;
+  // The same on per-contact records (the law's tests; ContactLaw::evaluate_batch):
+  // p[i], k[i] in; h[i] updated; every field of f[i] set.
+  void apply(int n, const PairParams* const* p, const ContactKinematics* k, ContactHistory* h,
+             ContactForces* f) const;
   // Whether it reads k.r_eff and k.i_eff (four divisions a body pair): the force stage
   // leaves them unset for a kernel that does not.
   virtual bool reads_rolling_terms() const = 0;

@@ -20,71 +20,124 @@ namespace millsim {
 namespace {
 
 
+// Contact c's lever arms, relative velocity, partner spin and effective mass (the
+// shared part of the kinematics, for either path below).
+struct Motion {
+  Vec3 ra, rb, v_rel, w_b;
+  double m_eff;
+  const Workspace::BodyKin* b;  // null against a mill part
+  int mat_b;
+};
+[[gnu::always_inline]] inline Motion motion(const MillModel& m, const MillState& s, const Workspace& ws, const Contact& c) {
+  const Workspace::BodyKin& A = ws.kin[c.a];
+  const Vec3 w_mill = Vec3(0, 0, s.mill_omega);
+  Motion o;
+  o.ra = c.point - A.x;
+  const Vec3 va = A.v + A.w.cross(o.ra);
+  Vec3 vb;
+  if (c.b >= 0) {
+    const Workspace::BodyKin& B = ws.kin[c.b];
+    o.rb = c.point - B.x;
+    vb = B.v + B.w.cross(o.rb);
+    o.w_b = B.w;
+    o.m_eff = A.hot.mass * B.hot.mass / (A.hot.mass + B.hot.mass);
+    o.b = &B;
+    o.mat_b = B.hot.material;
+  } else {
+    // The liner's true surface velocity omega x r at the contact point.
+    o.rb = c.point;
+    vb = w_mill.cross(c.point);
+    o.w_b = w_mill;
+    o.m_eff = A.hot.mass;
+    o.b = nullptr;
+    o.mat_b = m.parts[-1 - c.b].material;
+  }
+  o.v_rel = va - vb;
+  return o;
+}
+
+// The history contact ci continues, or null. A body pair has one entry at most, under a;
+// distinct contacts take distinct entries.
+[[gnu::always_inline]] inline const ContactHistory* carried(MillState& s, const Workspace& ws, std::size_t ci) {
+  const Contact& c = s.contacts[ci];
+  const int e = c.b >= 0 ? take_pair_history(s.history[c.a], c.b) : ws.match[ci];
+  return e >= 0 ? &s.history[c.a][e].h : nullptr;
+}
+
 // Contact ci's shared kinematics record, the history it continues and its pair's parameters.
 void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, bool rolling_terms, ContactKinematics& k,
              ContactHistory& h, const PairParams*& p) {
   const Contact& c = s.contacts[ci];
   const Workspace::BodyKin& A = ws.kin[c.a];
-  const Vec3 w_mill = Vec3(0, 0, s.mill_omega);
+  const Motion o = motion(m, s, ws, c);
   k.n = c.normal;
   k.delta = c.delta;
   k.dt = m.dt;
-  k.ra = c.point - A.x;
-  const Vec3 va = A.v + A.w.cross(k.ra);
-  Vec3 vb, wb;
-  int mat_b;
-  if (c.b >= 0) {
-    const Workspace::BodyKin& B = ws.kin[c.b];
-    k.rb = c.point - B.x;
-    vb = B.v + B.w.cross(k.rb);
-    wb = B.w;
-    k.m_eff = A.hot.mass * B.hot.mass / (A.hot.mass + B.hot.mass);
+  k.ra = o.ra;
+  k.rb = o.rb;
+  k.m_eff = o.m_eff;
+  if (o.b) {
     if (rolling_terms) {
-      k.r_eff = A.hot.radius * B.hot.radius / (A.hot.radius + B.hot.radius);
-      k.i_eff = 1.0 / (1.0 / A.hot.rolling_inertia + 1.0 / B.hot.rolling_inertia);
+      k.r_eff = A.hot.radius * o.b->hot.radius / (A.hot.radius + o.b->hot.radius);
+      k.i_eff = 1.0 / (1.0 / A.hot.rolling_inertia + 1.0 / o.b->hot.rolling_inertia);
     }
-    mat_b = B.hot.material;
   } else {
-    // The liner's true surface velocity omega x r at the contact point.
-    k.rb = c.point;
-    vb = w_mill.cross(c.point);
-    wb = w_mill;
-    k.m_eff = A.hot.mass;
     k.r_eff = A.hot.radius;
     k.i_eff = A.hot.rolling_inertia;
-    mat_b = m.parts[-1 - c.b].material;
   }
-  k.v_rel = va - vb;
+  k.v_rel = o.v_rel;
   k.vn = k.v_rel.dot(k.n);
   k.vt = k.v_rel - k.vn * k.n;
-  k.w_rel = A.w - wb;
-  k.w_b = wb;
+  k.w_rel = A.w - o.w_b;
+  k.w_b = o.w_b;
   k.wall = c.b < 0;
-  p = &m.pair(A.hot.material, mat_b);
-
-  // A body pair has one entry at most, under a; distinct contacts take distinct entries.
-  const int e = c.b >= 0 ? take_pair_history(s.history[c.a], c.b) : ws.match[ci];
-  h = e >= 0 ? s.history[c.a][e].h : ContactHistory{};
+  p = &m.pair(A.hot.material, o.mat_b);
+  const ContactHistory* e = carried(s, ws, ci);
+  h = e ? *e : ContactHistory{};
 }
 
-// What the law made of contact ci: its next history entry, its loads on the two
-// bodies (and the mill's parts), and its share of the step's books.
-void finish(const MillModel& m, const MillState& s, Workspace& ws, std::size_t ci, const ContactKinematics& k,
-            const ContactHistory& h, const ContactForces& f, Workspace::BlockSums& sum, Workspace::ContactLoad& load) {
+// The same for a fused kernel: straight into lane l of its batch (the values prepare
+// would put in the record, and no more); w_b for finish.
+[[gnu::always_inline]] inline void prepare_lane(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, FusedIn& in, int l, Vec3& w_b) {
   const Contact& c = s.contacts[ci];
+  const Motion o = motion(m, s, ws, c);
+  const Vec3& n = c.normal;
+  const double vn = o.v_rel.dot(n);
+  const Vec3 vt = o.v_rel - vn * n;
+  in.nx[l] = n.x(), in.ny[l] = n.y(), in.nz[l] = n.z();
+  in.delta[l] = c.delta, in.vn[l] = vn, in.dt[l] = m.dt;
+  in.vtx[l] = vt.x(), in.vty[l] = vt.y(), in.vtz[l] = vt.z();
+  in.rax[l] = o.ra.x(), in.ray[l] = o.ra.y(), in.raz[l] = o.ra.z();
+  in.rbx[l] = o.rb.x(), in.rby[l] = o.rb.y(), in.rbz[l] = o.rb.z();
+  in.m_eff[l] = o.m_eff;
+  in.p[l] = &m.pair(ws.kin[c.a].hot.material, o.mat_b);
+  const ContactHistory* e = carried(s, ws, ci);
+  const ContactHistory h = e ? *e : ContactHistory{};
+  in.xix[l] = h.xi.x(), in.xiy[l] = h.xi.y(), in.xiz[l] = h.xi.z();
+  in.mrx[l] = h.mr.x(), in.mry[l] = h.mr.y(), in.mrz[l] = h.mr.z();
+  w_b = o.w_b;
+}
+
+// What the law made of contact ci (lever arms ra, rb; the partner's spin wb): its next
+// history entry, its loads on the two bodies (and the mill's parts), and its share of
+// the step's books.
+[[gnu::always_inline]] inline void finish(const MillModel& m, const MillState& s, Workspace& ws, std::size_t ci, const Vec3& ra, const Vec3& rb,
+            const Vec3& wb, const ContactHistory& h, const ContactForces& f, Workspace::BlockSums& sum,
+            Workspace::ContactLoad& load) {
+  const Contact& c = s.contacts[ci];
+  const Vec3& n = c.normal;
   const Vec3& wa = ws.kin[c.a].w;
-  const Vec3& wb = k.w_b;
   ws.next_history.entries[ws.slot[ci]] = HistoryEntry{c.b, false, c.normal, h, f.e_t, f.e_r};
 
-  const Vec3 fn = f.fn * k.n;
+  const Vec3 fn = f.fn * n;
   load.force = fn + f.ft;
-  load.moment_a = k.ra.cross(fn) + f.ma_t + f.m_roll;
+  load.moment_a = ra.cross(fn) + f.ma_t + f.m_roll;
   // The tangential law dissipates at the full slip velocity, whose spin part is
   // R x f_t . w; a torque model that puts other moments on the bodies withholds
   // (or adds) the difference. What heats the bodies is what they actually lose.
-  const double d_torque = (k.ra.cross(f.ft) - f.ma_t).dot(wa) + (-k.rb.cross(f.ft) - f.mb_t).dot(wb);
+  const double d_torque = (ra.cross(f.ft) - f.ma_t).dot(wa) + (-rb.cross(f.ft) - f.mb_t).dot(wb);
   load.heat = f.heat(m.dt) + d_torque;
-  const Vec3 mn_b = -k.rb.cross(fn);
+  const Vec3 mn_b = -rb.cross(fn);
   load.moment_b = mn_b + f.mb_t - f.m_roll;
   if (c.b < 0) {
     sum.mill_moment += load.moment_b;
@@ -106,12 +159,40 @@ void finish(const MillModel& m, const MillState& s, Workspace& ws, std::size_t c
 }
 
 // Contacts [c0, c1) a batch of the law's width at a time: their kinematics and
-// histories, the law on the batch (ContactLaw::evaluate_batch), then each contact's
-// entry, books and loads in contact order, each load handed to sink(ci, load).
+// histories, the law on the batch, then each contact's entry, books and loads in
+// contact order, each load handed to sink(ci, load). A fused kernel's batch goes
+// from the contacts into its lanes and from its lanes to the books, with no
+// per-contact record between; any other law takes the records (ContactLaw::evaluate_batch).
 template <class Sink>
 void evaluate_range(const MillModel& m, MillState& s, Workspace& ws, std::size_t c0, std::size_t c1,
                     Workspace::BlockSums& sum, Sink&& sink) {
   constexpr int W = ContactLaw::kBatch;
+  if (const FusedLaw* law = m.law->fused()) {
+    FusedIn in;
+    FusedOut o;
+    Vec3 wb[W];
+    for (std::size_t b0 = c0; b0 < c1; b0 += W) {
+      const int n = static_cast<int>(std::min<std::size_t>(W, c1 - b0));
+      for (int l = 0; l < n; ++l) prepare_lane(m, s, ws, b0 + l, in, l, wb[l]);
+      law->apply_lanes(n, in, o);
+      for (int l = 0; l < n; ++l) {
+        ContactForces f;
+        f.fn = o.fn[l], f.e_n = o.e_n[l], f.p_n = o.p_n[l], f.d_n = o.d_n[l];
+        f.ft = Vec3(o.ftx[l], o.fty[l], o.ftz[l]);
+        f.e_t = o.e_t[l], f.p_t = o.p_t[l], f.d_t = o.d_t[l], f.lost_t = o.lost_t[l];
+        f.ma_t = Vec3(o.matx[l], o.maty[l], o.matz[l]);
+        f.mb_t = Vec3(o.mbtx[l], o.mbty[l], o.mbtz[l]);
+        f.m_roll = Vec3(o.mrollx[l], o.mrolly[l], o.mrollz[l]);
+        f.e_r = o.e_r[l], f.p_r = o.p_r[l], f.d_r = o.d_r[l], f.lost_r = o.lost_r[l];
+        const ContactHistory h{Vec3(o.xix[l], o.xiy[l], o.xiz[l]), Vec3(o.mrx[l], o.mry[l], o.mrz[l])};
+        Workspace::ContactLoad load;
+        finish(m, s, ws, b0 + l, Vec3(in.rax[l], in.ray[l], in.raz[l]), Vec3(in.rbx[l], in.rby[l], in.rbz[l]), wb[l], h,
+               f, sum, load);
+        sink(b0 + l, load);
+      }
+    }
+    return;
+  }
   ContactKinematics k[W];
   ContactHistory h[W];
   ContactForces f[W];
@@ -123,7 +204,7 @@ void evaluate_range(const MillModel& m, MillState& s, Workspace& ws, std::size_t
     m.law->evaluate_batch(n, p, k, h, f);
     for (int l = 0; l < n; ++l) {
       Workspace::ContactLoad load;
-      finish(m, s, ws, b0 + l, k[l], h[l], f[l], sum, load);
+      finish(m, s, ws, b0 + l, k[l].ra, k[l].rb, k[l].w_b, h[l], f[l], sum, load);
       sink(b0 + l, load);
     }
   }
