@@ -60,7 +60,7 @@ struct Motion {
 // distinct contacts take distinct entries.
 [[gnu::always_inline]] inline const ContactHistory* carried(MillState& s, const Workspace& ws, std::size_t ci) {
   const Contact& c = s.contacts[ci];
-  const int e = c.b >= 0 ? take_pair_history(s.history[c.a], c.b) : ws.match[ci];
+  const int e = c.b >= 0 ? take_pair_history(s.history, c.a, c.b) : ws.match[ci];
   return e >= 0 ? &s.history[c.a][e].h : nullptr;
 }
 
@@ -127,7 +127,7 @@ void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, bo
   const Contact& c = s.contacts[ci];
   const Vec3& n = c.normal;
   const Vec3& wa = ws.kin[c.a].w;
-  ws.next_history.entries[ws.slot[ci]] = HistoryEntry{c.b, false, c.normal, h, f.e_t, f.e_r};
+  ws.next_history.entries[ws.slot[ci]] = HistoryEntry{c.b, c.normal, h, f.e_t, f.e_r};
 
   const Vec3 fn = f.fn * n;
   load.force = fn + f.ft;
@@ -239,6 +239,7 @@ void index_contacts_by_body(const MillState& s, Workspace& ws, bool gathered) {
   for (const Contact& c : s.contacts) ++next.start[c.a + 1];
   for (std::size_t i = 0; i < n; ++i) next.start[i + 1] += next.start[i];
   next.entries.resize(s.contacts.size());
+  next.taken.assign(s.contacts.size(), 0);
   ws.slot.resize(s.contacts.size());
   ws.slot_fill.assign(next.start.begin(), next.start.end() - 1);
   if (!gathered) {
@@ -353,8 +354,9 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     Workspace::Released& rel = ws.released[k];
     for (std::size_t i = i0; i < i1; ++i) {
       if (gathered) gather_loads(ws, i);
-      for (const HistoryEntry& e : s.history[i]) {
-        if (e.taken) continue;
+      for (int k = s.history.start[i]; k < s.history.start[i + 1]; ++k) {
+        if (s.history.taken[k]) continue;
+        const HistoryEntry& e = s.history.entries[k];
         rel.lost_t += e.e_t;
         rel.lost_r += e.e_r;
         const double h = (e.e_t + e.e_r) / m.dt;

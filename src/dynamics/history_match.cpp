@@ -20,13 +20,13 @@ double history_window_cos(const MillModel& m) {
   return std::min(m.merge_cos, std::cos(M_PI / 180));
 }
 
-int take_pair_history(std::span<HistoryEntry> prev, int b) {
-  for (std::size_t ei = 0; ei < prev.size(); ++ei) {
-    HistoryEntry& e = prev[ei];
-    if (e.b != b) continue;
-    if (e.taken) return -1;
-    e.taken = true;
-    return static_cast<int>(ei);
+int take_pair_history(HistoryTable& t, int a, int b) {
+  const int e0 = t.start[a], e1 = t.start[a + 1];
+  for (int e = e0; e < e1; ++e) {
+    if (t.entries[e].b != b) continue;
+    if (t.taken[e]) return -1;
+    t.taken[e] = 1;
+    return e - e0;
   }
   return -1;
 }
@@ -60,7 +60,9 @@ void match_history(const MillModel& m, MillState& s, Workspace& ws) {
     std::vector<Workspace::Candidate>& cands = ws.candidate_blocks[k];
     for (std::size_t r = r0; r < r1; ++r) {
       const auto [c0, c1] = ws.mesh_runs[r];
-      const std::span<HistoryEntry> prev = s.history[s.contacts[c0].a];
+      const int a = s.contacts[c0].a;
+      const std::span<HistoryEntry> prev = s.history[a];
+      char* const taken = s.history.taken.data() + s.history.start[a];
       cands.clear();
       for (std::size_t ci = c0; ci < c1; ++ci) {
         const Contact& c = s.contacts[ci];
@@ -79,9 +81,8 @@ void match_history(const MillModel& m, MillState& s, Workspace& ws) {
       });
       for (const auto& cand : cands) {
         if (ws.match[cand.contact] >= 0) continue;
-        HistoryEntry& e = prev[cand.entry];
-        if (e.taken) continue;
-        e.taken = true;
+        if (taken[cand.entry]) continue;
+        taken[cand.entry] = 1;
         ws.match[cand.contact] = cand.entry;
       }
     }

@@ -21,10 +21,8 @@ struct Contact {
 };
 
 // Memory of one contact, kept with body a between steps.
-// The partner and the flag side by side: 96 bytes, where the flag last made it 104.
 struct HistoryEntry {
   int b = 0;
-  bool taken = false;          // set while the next step matches its contacts, one entry to one contact
   Vec3 normal = Vec3::Zero();  // last normal: matches mesh contacts across triangles
   ContactHistory h;
   double e_t = 0, e_r = 0;     // J its springs hold: released to the books if no contact takes it
@@ -37,9 +35,15 @@ static_assert(sizeof(HistoryEntry) == 96);
 struct HistoryTable {
   std::vector<int> start;  // bodies + 1 offsets
   std::vector<HistoryEntry> entries;
+  // Per entry: set while the next step matches its contacts, one entry to one contact.
+  // Kept apart, so that matching leaves the entries' lines clean (nothing to write back
+  // of a table that is read once) and the pass over the springs no contact took reads
+  // a byte an entry.
+  std::vector<char> taken;
   void reset(std::size_t bodies) {
     start.assign(bodies + 1, 0);
     entries.clear();
+    taken.clear();
   }
   std::span<HistoryEntry> operator[](std::size_t i) {
     return {entries.data() + start[i], entries.data() + start[i + 1]};
