@@ -152,8 +152,20 @@ void update_balls(btCollisionObject* const* bodies, const std::size_t* idx, int 
   }
   ball_lanes_velocities(L);
   for (int l = 0; l < W; ++l) {
-    L.sin_v[l] = l < n ? btSin(L.arg_sin[l]) : L.sin_v[0];
-    L.cos_v[l] = l < n ? btCos(L.arg_cos[l]) : L.cos_v[0];
+    if (l >= n) {
+      L.sin_v[l] = L.sin_v[0];
+      L.cos_v[l] = L.cos_v[0];
+    } else if (L.arg_sin[l] == L.arg_cos[l]) {
+      // Bullet's 0.5 a dt and a dt 0.5 are one rounding of the same product (halving is
+      // exact), so the arguments are equal but where one underflows. glibc's sincos runs
+      // the routines sin and cos run (s_sincos.c), so it gives their bits: the sine of
+      // its own argument, the cosine of an equal one (cos(-0) = cos(+0)). One reduction
+      // of the argument instead of two.
+      sincos(L.arg_sin[l], &L.sin_v[l], &L.cos_v[l]);
+    } else {
+      L.sin_v[l] = btSin(L.arg_sin[l]);
+      L.cos_v[l] = btCos(L.arg_cos[l]);
+    }
   }
   ball_lanes_attitude(L);
   for (int l = 0; l < n; ++l) {

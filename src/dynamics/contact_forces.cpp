@@ -11,6 +11,7 @@
 // (docs/numerics.md, Threads). One thread adds each contact's loads to its bodies
 // as it goes, in that same order, which is the same bytes without the gather.
 #include <algorithm>
+#include <cstring>
 #include <utility>
 
 #include "core/parallel.hpp"
@@ -350,19 +351,27 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     r.lost_t = r.lost_r = 0;
     r.partner.clear();
   }
-  for_blocks(n, kBodiesPerBlock, m.threads, [&](std::size_t k, std::size_t i0, std::size_t i1) {
-    Workspace::Released& rel = ws.released[k];
-    for (std::size_t i = i0; i < i1; ++i) {
-      if (gathered) gather_loads(ws, i);
-      for (int k = s.history.start[i]; k < s.history.start[i + 1]; ++k) {
-        if (s.history.taken[k]) continue;
-        const HistoryEntry& e = s.history.entries[k];
-        rel.lost_t += e.e_t;
-        rel.lost_r += e.e_r;
-        const double h = (e.e_t + e.e_r) / m.dt;
-        ws.power[i] += h;
-        if (e.b >= 0) rel.partner.push_back({e.b, h});
-      }
+  for_blocks(n, kBodiesPerBlock, m.threads, [&](std::size_t blk, std::size_t i0, std::size_t i1) {
+    Workspace::Released& rel = ws.released[blk];
+    if (gathered)
+      for (std::size_t i = i0; i < i1; ++i) gather_loads(ws, i);
+    // The block's entries no contact took, found by a scan of its flags (most are taken),
+    // in entry order: body by body, each body's in its order, as a loop over them would.
+    const int* start = s.history.start.data();
+    const char* taken = s.history.taken.data();
+    const char* const end = taken + start[i1];
+    std::size_t i = i0;
+    for (const char* t = taken + start[i0]; t < end; ++t) {
+      t = static_cast<const char*>(std::memchr(t, 0, static_cast<std::size_t>(end - t)));
+      if (!t) break;
+      const int e_index = static_cast<int>(t - taken);
+      while (start[i + 1] <= e_index) ++i;
+      const HistoryEntry& e = s.history.entries[e_index];
+      rel.lost_t += e.e_t;
+      rel.lost_r += e.e_r;
+      const double h = (e.e_t + e.e_r) / m.dt;
+      ws.power[i] += h;
+      if (e.b >= 0) rel.partner.push_back({e.b, h});
     }
   });
   for (const auto& rel : ws.released) {
