@@ -20,17 +20,6 @@ double history_window_cos(const MillModel& m) {
   return std::min(m.merge_cos, std::cos(M_PI / 180));
 }
 
-int take_pair_history(HistoryTable& t, int a, int b) {
-  const int e0 = t.start[a], e1 = t.start[a + 1];
-  for (int e = e0; e < e1; ++e) {
-    if (t.entries[e].b != b) continue;
-    if (t.taken[e]) return -1;
-    t.taken[e] = 1;
-    return e - e0;
-  }
-  return -1;
-}
-
 // Mesh contacts only: body pairs are matched where their forces are computed
 // (take_pair_history), so the pass over the many pair contacts reads each
 // body's history once. A body's mesh contacts sit together in the contact list
