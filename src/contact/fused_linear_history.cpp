@@ -114,6 +114,13 @@ class LinearHistoryStandardNone final : public FusedLaw {
     for (int l = 0; l < W; ++l) {
       const PairParams& pp = *in.p[l];
       q.kn[l] = pp.kn, q.kt[l] = pp.kt, q.mu[l] = pp.mu;
+      // A charge of alike balls gives most lanes the last one's pair and mass: its
+      // dashpots then, the same function of the same inputs.
+      if (l > 0 && in.p[l] == in.p[l - 1] && in.m_eff[l] == in.m_eff[l - 1] && in.dt[l] == in.dt[l - 1]) {
+        q.cn[l] = q.cn[l - 1];
+        q.ct[l] = q.ct[l - 1];
+        continue;
+      }
       q.cn[l] = dashpot(pp.zeta_n, in.m_eff[l], pp.kn, in.dt[l], exact_);
       q.ct[l] = dashpot(pp.zeta_t, in.m_eff[l], pp.kt, in.dt[l], exact_);
     }
