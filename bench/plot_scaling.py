@@ -7,9 +7,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 import sys
 
-R1 = 2.53e6                        # particle-steps/s, one thread, 100,000 balls
-FITS = [(0.13, "-o", "f = 0.13 (profile)"), (0.19, "--s", "f = 0.19 (two-point fit, 20,000 balls)")]
-MEASURED = {"5,000 balls": [1.35, 1.33], "20,000 balls": [1.67, 1.70]}  # S2, two runs each
+R1 = 2.89e6                        # particle-steps/s, one thread, 100,000 balls
+FITS = [(0.13, "-o", "f = 0.13 (profile)"), (0.20, "--s", "f = 0.20 (two-point fit, 20,000 balls)")]
+MEASURED = {"5,000 balls": [1.33, 1.35, 1.29], "20,000 balls": [1.70, 1.67, 1.63]}  # S2, three runs each
 CEILING = 300e9 / 3.4e3            # B_node / b: 300 GB/s over 3.4 kB per particle-step
 
 p = np.array([1, 2, 4, 8, 16, 32, 64])
