@@ -37,6 +37,20 @@ struct FusedOut {
   alignas(64) double sliding[W];              // 1 or 0
 };
 
+// Lane l of a kernel's output as the per-contact records the sub-models fill.
+inline void lane_record(const FusedOut& o, int l, ContactForces& r, ContactHistory& h) {
+  r.fn = o.fn[l], r.e_n = o.e_n[l], r.p_n = o.p_n[l], r.d_n = o.d_n[l];
+  r.ft = Vec3(o.ftx[l], o.fty[l], o.ftz[l]);
+  r.e_t = o.e_t[l], r.p_t = o.p_t[l], r.d_t = o.d_t[l], r.lost_t = o.lost_t[l];
+  r.ma_t = Vec3(o.matx[l], o.maty[l], o.matz[l]);
+  r.mb_t = Vec3(o.mbtx[l], o.mbty[l], o.mbtz[l]);
+  r.m_roll = Vec3(o.mrollx[l], o.mrolly[l], o.mrollz[l]);
+  r.e_r = o.e_r[l], r.p_r = o.p_r[l], r.d_r = o.d_r[l], r.lost_r = o.lost_r[l];
+  r.sliding = o.sliding[l] != 0;
+  h.xi = Vec3(o.xix[l], o.xiy[l], o.xiz[l]);
+  h.mr = Vec3(o.mrx[l], o.mry[l], o.mrz[l]);
+}
+
 struct FusedLaw {
   static constexpr int kBatch = FusedIn::W;  // contacts per call at most
   virtual ~FusedLaw() = default;

@@ -178,14 +178,8 @@ void evaluate_range(const MillModel& m, MillState& s, Workspace& ws, std::size_t
       law->apply_lanes(n, in, o);
       for (int l = 0; l < n; ++l) {
         ContactForces f;
-        f.fn = o.fn[l], f.e_n = o.e_n[l], f.p_n = o.p_n[l], f.d_n = o.d_n[l];
-        f.ft = Vec3(o.ftx[l], o.fty[l], o.ftz[l]);
-        f.e_t = o.e_t[l], f.p_t = o.p_t[l], f.d_t = o.d_t[l], f.lost_t = o.lost_t[l];
-        f.ma_t = Vec3(o.matx[l], o.maty[l], o.matz[l]);
-        f.mb_t = Vec3(o.mbtx[l], o.mbty[l], o.mbtz[l]);
-        f.m_roll = Vec3(o.mrollx[l], o.mrolly[l], o.mrollz[l]);
-        f.e_r = o.e_r[l], f.p_r = o.p_r[l], f.d_r = o.d_r[l], f.lost_r = o.lost_r[l];
-        const ContactHistory h{Vec3(o.xix[l], o.xiy[l], o.xiz[l]), Vec3(o.mrx[l], o.mry[l], o.mrz[l])};
+        ContactHistory h;
+        lane_record(o, l, f, h);
         Workspace::ContactLoad load;
         finish(m, s, ws, b0 + l, Vec3(in.rax[l], in.ray[l], in.raz[l]), Vec3(in.rbx[l], in.rby[l], in.rbz[l]), wb[l], h,
                f, sum, load);
