@@ -22,7 +22,9 @@ namespace {
 
 
 // Contact c's lever arms, relative velocity, partner spin and effective mass (the
-// shared part of the kinematics, for either path below).
+// shared part of the kinematics, for either path below). This helper and the three
+// after it are forced inline: left out of line, their values went through memory and
+// the fused law's path was 3.5 % slower (docs/performance.md).
 struct Motion {
   Vec3 ra, rb, v_rel, w_b;
   double m_eff;
@@ -99,7 +101,8 @@ void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, bo
 
 // The same for a fused kernel: straight into lane l of its batch (the values prepare
 // would put in the record, and no more); w_b for finish.
-[[gnu::always_inline]] inline void prepare_lane(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, FusedIn& in, int l, Vec3& w_b) {
+[[gnu::always_inline]] inline void prepare_lane(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci,
+                                                FusedIn& in, int l, Vec3& w_b) {
   const Contact& c = s.contacts[ci];
   const Motion o = motion(m, s, ws, c);
   const Vec3& n = c.normal;
@@ -122,9 +125,10 @@ void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, bo
 // What the law made of contact ci (lever arms ra, rb; the partner's spin wb): its next
 // history entry, its loads on the two bodies (and the mill's parts), and its share of
 // the step's books.
-[[gnu::always_inline]] inline void finish(const MillModel& m, const MillState& s, Workspace& ws, std::size_t ci, const Vec3& ra, const Vec3& rb,
-            const Vec3& wb, const ContactHistory& h, const ContactForces& f, Workspace::BlockSums& sum,
-            Workspace::ContactLoad& load) {
+[[gnu::always_inline]] inline void finish(const MillModel& m, const MillState& s, Workspace& ws, std::size_t ci,
+                                          const Vec3& ra, const Vec3& rb, const Vec3& wb, const ContactHistory& h,
+                                          const ContactForces& f, Workspace::BlockSums& sum,
+                                          Workspace::ContactLoad& load) {
   const Contact& c = s.contacts[ci];
   const Vec3& n = c.normal;
   const Vec3& wa = ws.kin[c.a].w;
