@@ -54,8 +54,6 @@ class ContactLaw {
   }
   bool is_fused() const { return fused_ != nullptr; }
   const FusedLaw* fused() const { return fused_.get(); }  // null: contact by contact
-  // Whether the law reads the kinematics' r_eff and i_eff (every sub-model may).
-  bool reads_rolling_terms() const { return !fused_ || fused_->reads_rolling_terms(); }
   const ContactLawNames& names() const { return names_; }
 
  private:

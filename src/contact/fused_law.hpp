@@ -61,9 +61,6 @@ struct FusedLaw {
   // p[i], k[i] in; h[i] updated; every field of f[i] set.
   void apply(int n, const PairParams* const* p, const ContactKinematics* k, ContactHistory* h,
              ContactForces* f) const;
-  // Whether it reads k.r_eff and k.i_eff (four divisions a body pair): the force stage
-  // leaves them unset for a kernel that does not.
-  virtual bool reads_rolling_terms() const = 0;
 };
 
 inline std::string fused_key(const std::string& normal, const std::string& tangential, const std::string& torque,

@@ -126,7 +126,6 @@ class LinearHistoryStandardNone final : public FusedLaw {
     }
     lanes(in, q, out, no_tension_);
   }
-  bool reads_rolling_terms() const override { return false; }
 
  private:
   bool no_tension_, exact_;

@@ -68,8 +68,9 @@ struct Motion {
 }
 
 // Contact ci's shared kinematics record, the history it continues and its pair's parameters.
-void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, bool rolling_terms, ContactKinematics& k,
-             ContactHistory& h, const PairParams*& p) {
+// (A fused kernel takes its lanes instead, prepare_lane below, which needs no r_eff or i_eff.)
+void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, ContactKinematics& k, ContactHistory& h,
+             const PairParams*& p) {
   const Contact& c = s.contacts[ci];
   const Workspace::BodyKin& A = ws.kin[c.a];
   const Motion o = motion(m, s, ws, c);
@@ -80,10 +81,8 @@ void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, bo
   k.rb = o.rb;
   k.m_eff = o.m_eff;
   if (o.b) {
-    if (rolling_terms) {
-      k.r_eff = A.hot.radius * o.b->hot.radius / (A.hot.radius + o.b->hot.radius);
-      k.i_eff = 1.0 / (1.0 / A.hot.rolling_inertia + 1.0 / o.b->hot.rolling_inertia);
-    }
+    k.r_eff = A.hot.radius * o.b->hot.radius / (A.hot.radius + o.b->hot.radius);
+    k.i_eff = 1.0 / (1.0 / A.hot.rolling_inertia + 1.0 / o.b->hot.rolling_inertia);
   } else {
     k.r_eff = A.hot.radius;
     k.i_eff = A.hot.rolling_inertia;
@@ -196,10 +195,9 @@ void evaluate_range(const MillModel& m, MillState& s, Workspace& ws, std::size_t
   ContactHistory h[W];
   ContactForces f[W];
   const PairParams* p[W];
-  const bool rolling_terms = m.law->reads_rolling_terms();
   for (std::size_t b0 = c0; b0 < c1; b0 += W) {
     const int n = static_cast<int>(std::min<std::size_t>(W, c1 - b0));
-    for (int l = 0; l < n; ++l) prepare(m, s, ws, b0 + l, rolling_terms, k[l], h[l], p[l]);
+    for (int l = 0; l < n; ++l) prepare(m, s, ws, b0 + l, k[l], h[l], p[l]);
     m.law->evaluate_batch(n, p, k, h, f);
     for (int l = 0; l < n; ++l) {
       Workspace::ContactLoad load;
