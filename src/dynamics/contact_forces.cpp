@@ -226,10 +226,9 @@ void add(Workspace::BlockSums& to, const Workspace::BlockSums& x) {
   b.d_torque += x.books.d_torque;
 }
 
-// Each body's contacts in contact order, a's and b's alike (counting sort; only where
-// the loads are gathered), and each contact's slot in the next history table, grouped
-// by a in contact order.
-void index_contacts_by_body(const MillState& s, Workspace& ws, bool gathered) {
+// Each contact's slot in the next history table, grouped by a in contact order (a
+// counting sort; one thread needs no more).
+void index_contacts(const MillState& s, Workspace& ws) {
   const std::size_t n = ws.hot.size();
   HistoryTable& next = ws.next_history;
   next.start.assign(n + 1, 0);
@@ -239,23 +238,62 @@ void index_contacts_by_body(const MillState& s, Workspace& ws, bool gathered) {
   next.taken.assign(s.contacts.size(), 0);
   ws.slot.resize(s.contacts.size());
   ws.slot_fill.assign(next.start.begin(), next.start.end() - 1);
-  if (!gathered) {
-    for (std::size_t ci = 0; ci < s.contacts.size(); ++ci) ws.slot[ci] = ws.slot_fill[s.contacts[ci].a]++;
-    return;
-  }
-  ws.by_body_start.assign(n + 1, 0);
-  for (const Contact& c : s.contacts) {
-    ++ws.by_body_start[c.a + 1];
-    if (c.b >= 0) ++ws.by_body_start[c.b + 1];
-  }
-  for (std::size_t i = 0; i < n; ++i) ws.by_body_start[i + 1] += ws.by_body_start[i];
-  ws.by_body.resize(ws.by_body_start[n]);
-  ws.by_body_fill.assign(ws.by_body_start.begin(), ws.by_body_start.end() - 1);
-  for (std::size_t ci = 0; ci < s.contacts.size(); ++ci) {
-    const Contact& c = s.contacts[ci];
-    ws.by_body[ws.by_body_fill[c.a]++] = static_cast<int>(ci);
-    ws.slot[ci] = ws.slot_fill[c.a]++;
-    if (c.b >= 0) ws.by_body[ws.by_body_fill[c.b]++] = -1 - static_cast<int>(ci);  // negative: as b
+  for (std::size_t ci = 0; ci < s.contacts.size(); ++ci) ws.slot[ci] = ws.slot_fill[s.contacts[ci].a]++;
+}
+
+// The same slots on threads, and each body's contacts in contact order, a's and b's
+// alike, for the gather. Each thread counts a contiguous share of the contacts per
+// body; a body's slots then go share by share, each share's in contact order: the
+// order of the counting sort above, for any number of threads.
+void index_contacts_by_body(const MillState& s, Workspace& ws, int threads) {
+  const std::size_t n = ws.hot.size(), nc = s.contacts.size();
+  HistoryTable& next = ws.next_history;
+  next.start.resize(n + 1);
+  next.entries.resize(nc);
+  next.taken.assign(nc, 0);
+  ws.slot.resize(nc);
+  ws.by_body_start.resize(n + 1);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+#pragma omp single
+    ws.index_counts.resize(2 * static_cast<std::size_t>(nt) * n);
+    // Thread t's counts: by a (the slots), by a or b (the gather); then its offsets.
+    int* const ca = ws.index_counts.data() + 2 * static_cast<std::size_t>(t) * n;
+    int* const cb = ca + n;
+    std::fill(ca, ca + 2 * n, 0);
+    const std::size_t c0 = nc * t / nt, c1 = nc * (t + 1) / nt;
+    for (std::size_t ci = c0; ci < c1; ++ci) {
+      const Contact& c = s.contacts[ci];
+      ++ca[c.a];
+      ++cb[c.a];
+      if (c.b >= 0) ++cb[c.b];
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      int sa = 0, sb = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        next.start[i] = sa;
+        ws.by_body_start[i] = sb;
+        for (int u = 0; u < nt; ++u) {
+          int* const ua = ws.index_counts.data() + 2 * static_cast<std::size_t>(u) * n;
+          int* const ub = ua + n;
+          const int xa = ua[i], xb = ub[i];
+          ua[i] = sa, ub[i] = sb;
+          sa += xa, sb += xb;
+        }
+      }
+      next.start[n] = sa;
+      ws.by_body_start[n] = sb;
+      ws.by_body.resize(static_cast<std::size_t>(sb));
+    }
+    for (std::size_t ci = c0; ci < c1; ++ci) {
+      const Contact& c = s.contacts[ci];
+      ws.slot[ci] = ca[c.a]++;
+      ws.by_body[cb[c.a]++] = static_cast<int>(ci);
+      if (c.b >= 0) ws.by_body[cb[c.b]++] = -1 - static_cast<int>(ci);  // negative: as b
+    }
   }
 }
 
@@ -292,7 +330,10 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
   // contact order, which is the order the gather below adds them in, so the sums are
   // the same bytes; it saves the sort of the contacts by body and reading the loads back.
   const bool gathered = m.threads > 1;
-  index_contacts_by_body(s, ws, gathered);
+  if (gathered)
+    index_contacts_by_body(s, ws, m.threads);
+  else
+    index_contacts(s, ws);
   const std::size_t blocks = block_count(nc, kContactsPerBlock);
   const std::size_t body_blocks = block_count(n, kBodiesPerBlock);
   Workspace::BlockSums zero;
@@ -308,11 +349,7 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
   // straight onto the bodies, and storing them would be 80 bytes a contact written for nothing.
   if (gathered || ws.keep_loads) ws.load.resize(nc);
   if (gathered) {
-    // A block of contacts runs on the thread that moved the first one's body a.
-    const auto body_block = [&](std::size_t k) {
-      return static_cast<std::size_t>(s.contacts[k * kContactsPerBlock].a) / kBodiesPerBlock;
-    };
-    for_blocks_by_body(nc, kContactsPerBlock, m.threads, body_blocks, body_block,
+    for_blocks(nc, kContactsPerBlock, m.threads,
                        [&](std::size_t k, std::size_t c0, std::size_t c1) {
                          evaluate_range(m, s, ws, c0, c1, ws.block_sums[k],
                                         [&](std::size_t ci, const Workspace::ContactLoad& l) { ws.load[ci] = l; });

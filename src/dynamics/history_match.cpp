@@ -30,18 +30,25 @@ void match_history(const MillModel& m, MillState& s, Workspace& ws) {
   const double window = history_window_cos(m);
   const std::size_t nc = s.contacts.size();
   ws.match.assign(nc, -1);
-  // Runs of mesh contacts of one body: [run_start[r], run_start[r + 1]).
-  ws.mesh_runs.clear();
-  for (std::size_t ci = 0; ci < nc;) {
-    if (s.contacts[ci].b >= 0) {
-      ++ci;
-      continue;
+  // Runs of mesh contacts of one body, [first, end): listed by the block of contacts
+  // each starts in, joined in block order (the list one scan would make).
+  const auto mesh = [&](std::size_t ci) { return s.contacts[ci].b < 0; };
+  const auto starts_run = [&](std::size_t ci) {
+    return mesh(ci) && (ci == 0 || !mesh(ci - 1) || s.contacts[ci - 1].a != s.contacts[ci].a);
+  };
+  ws.run_blocks.resize(block_count(nc, kContactsPerBlock));
+  for_blocks(nc, kContactsPerBlock, m.threads, [&](std::size_t k, std::size_t c0, std::size_t c1) {
+    auto& runs = ws.run_blocks[k];
+    runs.clear();
+    for (std::size_t ci = c0; ci < c1; ++ci) {
+      if (!starts_run(ci)) continue;
+      std::size_t cj = ci + 1;
+      while (cj < nc && mesh(cj) && s.contacts[cj].a == s.contacts[ci].a) ++cj;
+      runs.push_back({ci, cj});
     }
-    std::size_t cj = ci + 1;
-    while (cj < nc && s.contacts[cj].b < 0 && s.contacts[cj].a == s.contacts[ci].a) ++cj;
-    ws.mesh_runs.push_back({ci, cj});
-    ci = cj;
-  }
+  });
+  ws.mesh_runs.clear();
+  for (const auto& runs : ws.run_blocks) ws.mesh_runs.insert(ws.mesh_runs.end(), runs.begin(), runs.end());
   constexpr std::size_t kRunsPerBlock = 64;
   const std::size_t blocks = block_count(ws.mesh_runs.size(), kRunsPerBlock);
   ws.candidate_blocks.resize(blocks);

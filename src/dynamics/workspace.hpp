@@ -57,6 +57,7 @@ struct Workspace {
   };
   std::vector<std::vector<Candidate>> candidate_blocks;
   std::vector<std::pair<std::size_t, std::size_t>> mesh_runs;  // one body's mesh contacts each
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> run_blocks;  // the runs by block of contacts
 
   // What the charge puts on each mill part this step: force, and moment about the origin.
   struct PartLoad {
@@ -86,7 +87,8 @@ struct Workspace {
   std::vector<ContactLoad> load;  // on one thread, filled only with keep_loads
   bool keep_loads = false;        // tests and tools that read each contact's loads
   std::vector<int> slot, slot_fill;  // per contact, its entry in next_history
-  std::vector<int> by_body_start, by_body_fill, by_body;
+  std::vector<int> by_body_start, by_body;
+  std::vector<int> index_counts;  // threads' counts of contacts per body, then their offsets
   struct BlockSums {
     double e_n = 0, e_t = 0, e_r = 0;
     Vec3 mill_moment = Vec3::Zero();
