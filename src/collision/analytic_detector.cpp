@@ -316,22 +316,33 @@ class AnalyticDetector final : public CollisionDetector {
     for_blocks(ns, kBodiesPerBlock, threads_, [&](std::size_t k, std::size_t p0, std::size_t p1) {
       std::vector<std::uint32_t>& list = pair_blocks_[k];
       list.clear();
+      std::vector<std::uint32_t> near;  // a body's bodies within reach (written without a branch: see pairs)
       for (std::size_t p = p0; p < p1; ++p) {
-        const std::size_t before = list.size();
-        auto near = [&](std::size_t q) {
-          const double reach = packed_[p].r + packed_[q].r + skin_;
-          if ((packed_[p].x - packed_[q].x).squaredNorm() < reach * reach) list.push_back(static_cast<std::uint32_t>(q));
-        };
+        // The rest of p's cell, then the later neighbour cells.
+        std::pair<std::size_t, std::size_t> ranges[14];
+        int nr = 0;
+        std::size_t total = 0;
         const std::size_t c = slot_cell_[p];
         const int ix = static_cast<int>(c % nx), iy = static_cast<int>((c / nx) % ny), iz = static_cast<int>(c / (static_cast<std::size_t>(nx) * ny));
-        for (std::size_t q = p + 1; q < start_[c + 1]; ++q) near(q);
+        ranges[nr++] = {p + 1, start_[c + 1]};
         for (const auto& o : stencil) {
           const int jx = ix + o[0], jy = iy + o[1], jz = iz + o[2];
           if (jx < 0 || jy < 0 || jz < 0 || jx >= nx || jy >= ny || jz >= nz) continue;
           const std::size_t cn = (static_cast<std::size_t>(jz) * ny + jy) * nx + jx;
-          for (std::size_t q = start_[cn]; q < start_[cn + 1]; ++q) near(q);
+          ranges[nr++] = {start_[cn], start_[cn + 1]};
         }
-        pair_count_[p] = static_cast<std::uint32_t>(list.size() - before);
+        for (int r = 0; r < nr; ++r) total += ranges[r].second - std::min(ranges[r].first, ranges[r].second);
+        if (near.size() < total) near.resize(total);
+        std::size_t nn = 0;
+        const Packed& P = packed_[p];
+        for (int r = 0; r < nr; ++r)
+          for (std::size_t q = ranges[r].first; q < ranges[r].second; ++q) {
+            const double reach = P.r + packed_[q].r + skin_;
+            near[nn] = static_cast<std::uint32_t>(q);
+            nn += (P.x - packed_[q].x).squaredNorm() < reach * reach;
+          }
+        list.insert(list.end(), near.begin(), near.begin() + static_cast<std::ptrdiff_t>(nn));
+        pair_count_[p] = static_cast<std::uint32_t>(nn);
       }
     });
     pair_start_.resize(ns + 1);
@@ -394,8 +405,31 @@ class AnalyticDetector final : public CollisionDetector {
 
   template <class Out>
   void pairs(std::size_t p0, std::size_t p1, std::vector<Out>& out) const {
-    for (std::size_t p = p0; p < p1; ++p)
-      for (std::uint32_t k = pair_start_[p]; k < pair_start_[p + 1]; ++k) touch(packed_[p], packed_[pair_q_[k]], out);
+    if (has_cylinders_) {
+      for (std::size_t p = p0; p < p1; ++p)
+        for (std::uint32_t k = pair_start_[p]; k < pair_start_[p + 1]; ++k) touch(packed_[p], packed_[pair_q_[k]], out);
+      return;
+    }
+    // Spheres: which of a body's listed pairs touch is found first without a branch (about
+    // half of them do, at random, and a mispredicted branch costs more than the test), then
+    // touch makes the contacts of those, in list order.
+    constexpr std::uint32_t kChunk = 32;
+    std::uint32_t hit[kChunk];
+    for (std::size_t p = p0; p < p1; ++p) {
+      const Packed& P = packed_[p];
+      for (std::uint32_t k0 = pair_start_[p], k1 = pair_start_[p + 1]; k0 < k1; k0 += kChunk) {
+        const std::uint32_t ke = std::min(k1, k0 + kChunk);
+        std::uint32_t nh = 0;
+        for (std::uint32_t k = k0; k < ke; ++k) {
+          const Packed& Q = packed_[pair_q_[k]];
+          const double dx = P.x.x() - Q.x.x(), dy = P.x.y() - Q.x.y(), dz = P.x.z() - Q.x.z();
+          const double d2 = dx * dx + dy * dy + dz * dz, rr = P.r + Q.r;
+          hit[nh] = k;
+          nh += (d2 < rr * rr) & (d2 != 0);
+        }
+        for (std::uint32_t h = 0; h < nh; ++h) touch(P, packed_[pair_q_[hit[h]]], out);
+      }
+    }
   }
 
   void large_pairs(std::vector<RawContact>& out) const {
