@@ -71,7 +71,7 @@ TEST_P(CreaseHistory, TheNewContactStartsWithoutItsNeighboursSpring) {
   const double kt = 1e4, dt = c.m.dt;
   // Facet A's spring has had loading + 1 steps of v_z dt, facet B's one.
   double xi_a = 0, xi_b = 0;
-  for (const HistoryEntry& e : c.s.history[0]) {
+  for (const HistoryEntry& e : c.s.history.of(0)) {
     if (e.normal.x() < 0) xi_a = e.h.xi.norm();
     else xi_b = e.h.xi.norm();
   }
@@ -96,7 +96,7 @@ TEST(ContactHistory, WindowFollowsTheMergeAngle) {
   for (int i = 0; i < 20; ++i) wide.at(wide.on_a());
   wide.at(wide.in_crease());
   ASSERT_EQ(wide.s.contacts.size(), 1u);
-  EXPECT_NEAR(wide.s.history[0][0].h.xi.norm(), 21 * wide.vz * wide.m.dt, 1e-12);
+  EXPECT_NEAR(wide.s.history.of(0)[0].h.xi.norm(), 21 * wide.vz * wide.m.dt, 1e-12);
 }
 
 }  // namespace

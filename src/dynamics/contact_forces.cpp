@@ -59,12 +59,12 @@ struct Motion {
   return o;
 }
 
-// The history contact ci continues, or null. A body pair has one entry at most, under a;
-// distinct contacts take distinct entries.
+// The history contact ci continues, or null. A body pair has one slot at most, under a;
+// distinct contacts take distinct slots.
 [[gnu::always_inline]] inline const ContactHistory* carried(MillState& s, const Workspace& ws, std::size_t ci) {
   const Contact& c = s.contacts[ci];
   const int e = c.b >= 0 ? take_pair_history(s.history, c.a, c.b) : ws.match[ci];
-  return e >= 0 ? &s.history[c.a][e].h : nullptr;
+  return e >= 0 ? &s.history.entry(static_cast<std::size_t>(e)).h : nullptr;
 }
 
 // Contact ci's shared kinematics record, the history it continues and its pair's parameters.
@@ -131,7 +131,7 @@ void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, Co
   const Contact& c = s.contacts[ci];
   const Vec3& n = c.normal;
   const Vec3& wa = ws.kin[c.a].w;
-  ws.next_history.entries[ws.slot[ci]] = HistoryEntry{c.b, c.normal, h, f.e_t, f.e_r};
+  ws.next_history.entries[ci] = HistoryEntry{c.b, c.normal, h, f.e_t, f.e_r};
 
   const Vec3 fn = f.fn * n;
   load.force = fn + f.ft;
@@ -226,19 +226,25 @@ void add(Workspace::BlockSums& to, const Workspace::BlockSums& x) {
   b.d_torque += x.books.d_torque;
 }
 
-// Each contact's slot in the next history table, grouped by a in contact order (a
-// counting sort; one thread needs no more).
+// The slots of the next history table: grouped by a, each body's in contact order (a
+// counting sort; one thread needs no more). Contact ci's entry will be entries[ci].
 void index_contacts(const MillState& s, Workspace& ws) {
-  const std::size_t n = ws.hot.size();
+  const std::size_t n = ws.hot.size(), nc = s.contacts.size();
   HistoryTable& next = ws.next_history;
   next.start.assign(n + 1, 0);
   for (const Contact& c : s.contacts) ++next.start[c.a + 1];
   for (std::size_t i = 0; i < n; ++i) next.start[i + 1] += next.start[i];
-  next.entries.resize(s.contacts.size());
-  next.taken.assign(s.contacts.size(), 0);
-  ws.slot.resize(s.contacts.size());
+  next.entries.resize(nc);
+  next.partner.resize(nc);
+  next.at.resize(nc);
+  next.taken.assign(nc, 0);
   ws.slot_fill.assign(next.start.begin(), next.start.end() - 1);
-  for (std::size_t ci = 0; ci < s.contacts.size(); ++ci) ws.slot[ci] = ws.slot_fill[s.contacts[ci].a]++;
+  for (std::size_t ci = 0; ci < nc; ++ci) {
+    const Contact& c = s.contacts[ci];
+    const int e = ws.slot_fill[c.a]++;
+    next.partner[e] = c.b;
+    next.at[e] = static_cast<int>(ci);
+  }
 }
 
 // The same slots on threads, and each body's contacts in contact order, a's and b's
@@ -250,8 +256,9 @@ void index_contacts_by_body(const MillState& s, Workspace& ws, int threads) {
   HistoryTable& next = ws.next_history;
   next.start.resize(n + 1);
   next.entries.resize(nc);
+  next.partner.resize(nc);
+  next.at.resize(nc);
   next.taken.assign(nc, 0);
-  ws.slot.resize(nc);
   ws.by_body_start.resize(n + 1);
 #pragma omp parallel num_threads(threads)
   {
@@ -290,7 +297,9 @@ void index_contacts_by_body(const MillState& s, Workspace& ws, int threads) {
     }
     for (std::size_t ci = c0; ci < c1; ++ci) {
       const Contact& c = s.contacts[ci];
-      ws.slot[ci] = ca[c.a]++;
+      const int e = ca[c.a]++;
+      next.partner[e] = c.b;
+      next.at[e] = static_cast<int>(ci);
       ws.by_body[cb[c.a]++] = static_cast<int>(ci);
       if (c.b >= 0) ws.by_body[cb[c.b]++] = -1 - static_cast<int>(ci);  // negative: as b
     }
@@ -399,7 +408,7 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
       if (!t) break;
       const int e_index = static_cast<int>(t - taken);
       while (start[i + 1] <= e_index) ++i;
-      const HistoryEntry& e = s.history.entries[e_index];
+      const HistoryEntry& e = s.history.entry(static_cast<std::size_t>(e_index));
       rel.lost_t += e.e_t;
       rel.lost_r += e.e_r;
       const double h = (e.e_t + e.e_r) / m.dt;

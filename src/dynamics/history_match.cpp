@@ -57,16 +57,15 @@ void match_history(const MillModel& m, MillState& s, Workspace& ws) {
     for (std::size_t r = r0; r < r1; ++r) {
       const auto [c0, c1] = ws.mesh_runs[r];
       const int a = s.contacts[c0].a;
-      const std::span<HistoryEntry> prev = s.history[a];
-      char* const taken = s.history.taken.data() + s.history.start[a];
+      const int e0 = s.history.start[a], e1 = s.history.start[a + 1];
+      char* const taken = s.history.taken.data();
       cands.clear();
       for (std::size_t ci = c0; ci < c1; ++ci) {
         const Contact& c = s.contacts[ci];
-        for (std::size_t ei = 0; ei < prev.size(); ++ei) {
-          const HistoryEntry& e = prev[ei];
-          if (e.b != c.b) continue;
-          const double d = e.normal.dot(c.normal);
-          if (d >= window) cands.push_back({d, static_cast<int>(ci), static_cast<int>(ei)});
+        for (int ei = e0; ei < e1; ++ei) {
+          if (s.history.partner[ei] != c.b) continue;
+          const double d = s.history.entry(ei).normal.dot(c.normal);
+          if (d >= window) cands.push_back({d, static_cast<int>(ci), ei});
         }
       }
       if (cands.empty()) continue;

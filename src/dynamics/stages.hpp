@@ -12,17 +12,16 @@ void hand_forces_to_bullet(const MillModel& m, const MillState& s, Workspace& ws
 void book_free_rotation(const MillModel& m, const MillState& s, Workspace& ws);     // integrator.cpp
 void account_energy(const MillModel& m, MillState& s, Workspace& ws);         // energy_books.cpp
 
-// Body pairs are matched where their forces are computed: the entry of a's last step
-// with partner b, taken (a's entry index), or -1 if there is none or it is taken. A
-// body pair has one contact, so one entry at most. Here, inline: it runs for every
-// pair contact of every step.
+// Body pairs are matched where their forces are computed: the slot of a's last step
+// with partner b, taken, or -1 if there is none or it is taken. A body pair has one
+// contact, so one slot at most. Here, inline: it runs for every pair contact of every step.
 inline int take_pair_history(HistoryTable& t, int a, int b) {
   const int e0 = t.start[a], e1 = t.start[a + 1];
   for (int e = e0; e < e1; ++e) {
-    if (t.entries[e].b != b) continue;
+    if (t.partner[e] != b) continue;
     if (t.taken[e]) return -1;
     t.taken[e] = 1;
-    return e - e0;
+    return e;
   }
   return -1;
 }

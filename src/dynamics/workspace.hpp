@@ -48,8 +48,8 @@ struct Workspace {
   std::vector<double> power;
   double e_n = 0, e_t = 0, e_r = 0;  // J, stored in the springs after this step's forces
 
-  // History matching scratch (history_match.cpp): per contact, the entry of
-  // s.history[a] it continues (-1: new); candidate pairs of mesh contacts, per block of runs.
+  // History matching scratch (history_match.cpp): per contact, the slot of s.history
+  // (one of a's) it continues (-1: new); candidate pairs of mesh contacts, per block of runs.
   std::vector<int> match;
   struct Candidate {
     double dot;
@@ -77,7 +77,7 @@ struct Workspace {
 
   // The force stage's scratch (contact_forces.cpp): per contact, what it puts on
   // a (force, moment about a's centre), on b (moment about b's centre, or about the
-  // origin for a mill part; b takes -force) and the heat; its slot in the next table;
+  // origin for a mill part; b takes -force) and the heat;
   // each body's contacts (index, or -1 - index where it is b); per block of
   // contacts, the partial sums; per block of bodies, the springs let go.
   struct ContactLoad {
@@ -86,7 +86,7 @@ struct Workspace {
   };
   std::vector<ContactLoad> load;  // on one thread, filled only with keep_loads
   bool keep_loads = false;        // tests and tools that read each contact's loads
-  std::vector<int> slot, slot_fill;  // per contact, its entry in next_history
+  std::vector<int> slot_fill;  // per body, its next free slot in next_history
   std::vector<int> by_body_start, by_body;
   std::vector<int> index_counts;  // threads' counts of contacts per body, then their offsets
   struct BlockSums {

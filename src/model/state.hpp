@@ -29,27 +29,34 @@ struct HistoryEntry {
 };
 static_assert(sizeof(HistoryEntry) == 96);
 
-// The contacts' memory grouped by body a, as one compressed table: body i's entries
-// are entries[start[i] .. start[i+1]). The force stage writes the next step's table
-// in one pass, each contact into its own slot (no per-body lists to grow).
+// The contacts' memory grouped by body a, as one compressed table of slots: body i's
+// are slots start[i] .. start[i+1]), each naming its partner and its entry. The force
+// stage writes the entries in contact order, as it evaluates them (a sequential
+// stream), and only the slots' two small indices in body order.
 struct HistoryTable {
-  std::vector<int> start;  // bodies + 1 offsets
+  std::vector<int> start;    // bodies + 1 offsets into the slots
+  std::vector<int> partner;  // per slot: its entry's b, which matching scans
+  std::vector<int> at;       // per slot: its entry
   std::vector<HistoryEntry> entries;
-  // Per entry: set while the next step matches its contacts, one entry to one contact.
+  // Per slot: set while the next step matches its contacts, one entry to one contact.
   // Kept apart, so that matching leaves the entries' lines clean (nothing to write back
   // of a table that is read once) and the pass over the springs no contact took reads
-  // a byte an entry.
+  // a byte a slot.
   std::vector<char> taken;
   void reset(std::size_t bodies) {
     start.assign(bodies + 1, 0);
+    partner.clear();
+    at.clear();
     entries.clear();
     taken.clear();
   }
-  std::span<HistoryEntry> operator[](std::size_t i) {
-    return {entries.data() + start[i], entries.data() + start[i + 1]};
-  }
-  std::span<const HistoryEntry> operator[](std::size_t i) const {
-    return {entries.data() + start[i], entries.data() + start[i + 1]};
+  HistoryEntry& entry(std::size_t slot) { return entries[static_cast<std::size_t>(at[slot])]; }
+  const HistoryEntry& entry(std::size_t slot) const { return entries[static_cast<std::size_t>(at[slot])]; }
+  // Body i's entries, in slot order (for tests and tools).
+  std::vector<HistoryEntry> of(std::size_t i) const {
+    std::vector<HistoryEntry> out;
+    for (int e = start[i]; e < start[i + 1]; ++e) out.push_back(entry(static_cast<std::size_t>(e)));
+    return out;
   }
 };
 
