@@ -52,9 +52,9 @@ void sphere_triangle(const Vec3& c, double r, int a, int b, const std::array<Vec
 }
 
 class AnalyticDetector final : public CollisionDetector {
-  // This step's geometry of one body, world frame.
+  // One body's shape, and a cylinder's axis at this step (world frame).
   struct Primitive {
-    Vec3 c = Vec3::Zero(), axis = Vec3::UnitZ();
+    Vec3 axis = Vec3::UnitZ();
     double r = 0, h = 0, bound = 0;
     bool cylinder = false;
   };
@@ -152,45 +152,45 @@ class AnalyticDetector final : public CollisionDetector {
   std::uint64_t list_builds() const override { return builds_; }
 
  private:
-  // This step's positions (world and mill frame), the list rebuilt if it went stale,
-  // and the packed copy the pair loops read.
-  void prepare(const MillState& s) {
-    rot_ = Rot{std::cos(s.mill_angle), std::sin(s.mill_angle)};
-    for_blocks(prim_.size(), kBodiesPerBlock, threads_, [&](std::size_t, std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        Primitive& p = prim_[i];
-        p.c = s.x[i];
-        if (p.cylinder) p.axis = s.q[i] * axis_p_[i];
-        xm_[i] = rot_.to_mill(p.c);
-      }
-    });
-    if (stale()) rebuild();
-    for_blocks(order_.size(), kBodiesPerBlock, threads_, [&](std::size_t, std::size_t k0, std::size_t k1) {
-      for (std::size_t k = k0; k < k1; ++k) packed_[k].x = prim_[order_[k]].c;
-    });
-  }
-
+  // This step's positions in the mill frame (and cylinders' axes), the list rebuilt if
+  // it went stale, and the packed copy the pair loops read. World positions are read
+  // from the state itself (x_): a copy of them was one more pass over every body.
+  //
   // The list holds every contact of this step while no body has moved more than half
   // the skin since it was built: two bodies then closed in by less than the skin. A
   // position gone non-finite always rebuilds (and finds no pairs; the health watch reports it).
-  bool stale() {
-    if (!built_) return true;
+  void prepare(const MillState& s) {
+    rot_ = Rot{std::cos(s.mill_angle), std::sin(s.mill_angle)};
+    x_ = s.x.data();
+    const Vec3* const x = x_;
+    Vec3* const xm = xm_.data();
+    const Rot rot = rot_;
+    for_blocks(prim_.size(), kBodiesPerBlock, threads_, [&](std::size_t, std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i) xm[i] = rot.to_mill(x[i]);
+      if (has_cylinders_)
+        for (std::size_t i = i0; i < i1; ++i)
+          if (prim_[i].cylinder) prim_[i].axis = s.q[i] * axis_p_[i];
+    });
     const double lim = 0.25 * skin_ * skin_;
     moved_.assign(block_count(prim_.size(), kBodiesPerBlock), 0);
-    for_blocks(prim_.size(), kBodiesPerBlock, threads_, [&](std::size_t k, std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i)
-        if (!((prim_[i].c - x_built_[i]).squaredNorm() <= lim) || !((xm_[i] - xm_built_[i]).squaredNorm() <= lim)) {
-          moved_[k] = 1;
-          return;
-        }
+    if (built_)
+      for_blocks(prim_.size(), kBodiesPerBlock, threads_, [&](std::size_t k, std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i)
+          if (!((x[i] - x_built_[i]).squaredNorm() <= lim) || !((xm[i] - xm_built_[i]).squaredNorm() <= lim)) {
+            moved_[k] = 1;
+            return;
+          }
+      });
+    if (!built_ || std::find(moved_.begin(), moved_.end(), 1) != moved_.end()) rebuild();
+    for_blocks(order_.size(), kBodiesPerBlock, threads_, [&](std::size_t, std::size_t k0, std::size_t k1) {
+      for (std::size_t k = k0; k < k1; ++k) packed_[k].x = x_[order_[k]];
     });
-    return std::find(moved_.begin(), moved_.end(), 1) != moved_.end();
   }
 
   void rebuild() {
     ++builds_;
     for (std::size_t i = 0; i < prim_.size(); ++i) {
-      x_built_[i] = prim_[i].c;
+      x_built_[i] = x_[i];
       xm_built_[i] = xm_[i];
     }
     built_ = build_pair_list();
@@ -228,23 +228,24 @@ class AnalyticDetector final : public CollisionDetector {
     const int a = std::min(i, j), b = std::max(i, j);
     const Primitive& A = prim_[a];
     const Primitive& B = prim_[b];
-    if ((A.c - B.c).squaredNorm() >= (A.bound + B.bound) * (A.bound + B.bound)) return;
+    const Vec3 &ac = x_[a], &bc = x_[b];
+    if ((ac - bc).squaredNorm() >= (A.bound + B.bound) * (A.bound + B.bound)) return;
     Contact2 c;
     bool hit;
     if (A.cylinder && B.cylinder) {
-      hit = cylinder_cylinder(A.c, A.axis, A.h, A.r, B.c, B.axis, B.h, B.r, c);
+      hit = cylinder_cylinder(ac, A.axis, A.h, A.r, bc, B.axis, B.h, B.r, c);
     } else if (A.cylinder) {
-      hit = cylinder_sphere(A.c, A.axis, A.h, A.r, B.c, B.r, c, false);
+      hit = cylinder_sphere(ac, A.axis, A.h, A.r, bc, B.r, c, false);
     } else if (B.cylinder) {
-      hit = cylinder_sphere(B.c, B.axis, B.h, B.r, A.c, A.r, c, true);
+      hit = cylinder_sphere(bc, B.axis, B.h, B.r, ac, A.r, c, true);
     } else {
-      const Vec3 d = A.c - B.c;
+      const Vec3 d = ac - bc;
       const double dist = d.norm();
       hit = dist < A.r + B.r && dist > 0;
       if (hit) {
         const Vec3 n = d / dist;
         const double depth = A.r + B.r - dist;
-        c = Contact2{B.c + n * (B.r - 0.5 * depth), n, depth};
+        c = Contact2{bc + n * (B.r - 0.5 * depth), n, depth};
       }
     }
     if (hit) out.push_back(RawContact{a, b, c.point, c.normal, c.depth});
@@ -258,10 +259,10 @@ class AnalyticDetector final : public CollisionDetector {
     pair_start_.assign(1, 0);
     pair_q_.clear();
     if (small_.empty()) return true;
-    Vec3 lo = prim_[small_[0]].c, hi = lo;
+    Vec3 lo = x_[small_[0]], hi = lo;
     for (int i : small_) {
-      lo = lo.cwiseMin(prim_[i].c);
-      hi = hi.cwiseMax(prim_[i].c);
+      lo = lo.cwiseMin(x_[i]);
+      hi = hi.cwiseMax(x_[i]);
     }
     if (!(lo.allFinite() && hi.allFinite())) return false;
     double cell = cell_;
@@ -282,7 +283,7 @@ class AnalyticDetector final : public CollisionDetector {
     start_.assign(ncell + 1, 0);
     cell_of_.resize(small_.size());
     for (std::size_t k = 0; k < small_.size(); ++k) {
-      const Vec3 u = (prim_[small_[k]].c - lo) / cell;
+      const Vec3 u = (x_[small_[k]] - lo) / cell;
       const int ix = std::min(nx - 1, static_cast<int>(u.x()));
       const int iy = std::min(ny - 1, static_cast<int>(u.y()));
       const int iz = std::min(nz - 1, static_cast<int>(u.z()));
@@ -298,7 +299,7 @@ class AnalyticDetector final : public CollisionDetector {
       const int i = small_[k];
       const std::size_t slot = fill_[cell_of_[k]]++;
       order_[slot] = i;
-      packed_[slot] = Packed{prim_[i].c, prim_[i].bound, i};
+      packed_[slot] = Packed{x_[i], prim_[i].bound, i};
     }
     // Half-shell stencil: each neighbouring cell pair is visited once, and every
     // neighbour cell comes later in cell order, so each pair sits under its first body.
@@ -358,9 +359,10 @@ class AnalyticDetector final : public CollisionDetector {
     large_j_.clear();
     for (std::size_t k = 0; k < large_.size(); ++k) {
       const Primitive& L = prim_[large_[k]];
+      const Vec3& lc = x_[large_[k]];
       for (int j : small_) {
         const double reach = L.bound + prim_[j].bound + skin_;
-        if ((L.c - prim_[j].c).squaredNorm() < reach * reach) large_j_.push_back(j);
+        if ((lc - x_[j]).squaredNorm() < reach * reach) large_j_.push_back(j);
       }
       for (std::size_t l = k + 1; l < large_.size(); ++l) large_j_.push_back(large_[l]);
       large_start_.push_back(static_cast<std::uint32_t>(large_j_.size()));
@@ -482,6 +484,7 @@ class AnalyticDetector final : public CollisionDetector {
   std::vector<Primitive> prim_;
   std::vector<Vec3> axis_p_;
   Rot rot_;
+  const Vec3* x_ = nullptr;  // this step's world positions: the state's own
   // The list and where each body was when it was built (world and mill frame).
   bool built_ = false;
   std::uint64_t builds_ = 0;
