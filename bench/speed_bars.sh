@@ -20,8 +20,11 @@ if [ -n "${BASELINE:-}" ]; then
     echo "== 0. baseline $BASELINE, one thread"
     "$BASELINE" bench --balls 5000 --steps 1000 --settle 0.4 --no-bullet --json "$WORK/baseline.json"
 fi
-echo "== 1. threads"
+echo "== 1. threads (the two vCPUs' placement before and after: about 140 ns when they share a"
+echo "   last-level cache, about 420 ns when they do not; docs/performance.md, Two placements)"
+bash "$HERE/machine/two_threads.sh" --round-trip
 "$MILLSIM" bench --threads 1 2 --balls 5000 20000 --steps 1000 --settle 0.4 --no-bullet --json "$WORK/threads.json"
+bash "$HERE/machine/two_threads.sh" --round-trip
 if [ -n "${BASELINE:-}" ]; then
     echo "== 1b. baseline again (the machine drifts)"
     "$BASELINE" bench --balls 5000 --steps 1000 --settle 0.4 --no-bullet --json "$WORK/baseline2.json"

@@ -5,13 +5,20 @@
 // which a VM's topology does not show: a loop that keeps the floating-point pipes
 // busy (16 independent chains) and a random walk over a private 768 kB table (fits
 // one core's 1 MB second-level cache, not two tables in one). Both run near 2x on
-// two cores and well below it on the two threads of one core.
+// two cores and well below it on the two threads of one core. And the round trip of
+// one cache line between the two threads: about 140 ns when the host runs the two
+// vCPUs on cores that share a last-level cache, about 420 ns when it does not; the
+// host moves them between the two placements while a VM runs (docs/performance.md,
+// Two placements of the two vCPUs), and millsim's 2-thread step, whose contacts read
+// bodies the other thread moved, runs at 1.7x in the first and 1.3x in the second.
 // Build and run: bash bench/machine/two_threads.sh
 #include <omp.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 namespace {
@@ -115,18 +122,46 @@ double fork_join(int threads, int regions) {
   return (now() - t0) / regions;
 }
 
+// Nanoseconds for one cache line to go from one thread to the other and back.
+double round_trip(int trips) {
+  alignas(64) static std::atomic<int> flag{0};
+  flag = 0;
+  const double t0 = now();
+#pragma omp parallel num_threads(2)
+  {
+    const int t = omp_get_thread_num();
+    for (int i = 0; i < trips; ++i) {
+      if (t == 0) {
+        flag.store(2 * i + 1, std::memory_order_release);
+        while (flag.load(std::memory_order_acquire) != 2 * i + 2) {
+        }
+      } else {
+        while (flag.load(std::memory_order_acquire) != 2 * i + 1) {
+        }
+        flag.store(2 * i + 2, std::memory_order_release);
+      }
+    }
+  }
+  return 1e9 * (now() - t0) / trips;
+}
+
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--round-trip") {  // the placement alone (bench/speed_bars.sh)
+    std::printf("line round trip between the two threads: %.0f ns\n", round_trip(200000));
+    return 0;
+  }
   const long n = 40'000'000;
   std::printf("rep  chain 1 thr (it/s)  2 thr  speed-up | pipes 1 thr (op/s)  2 thr  speed-up | "
-              "walk 1 thr (loads/s)  2 thr  speed-up | fork-join 2 thr (us)\n");
+              "walk 1 thr (loads/s)  2 thr  speed-up | fork-join 2 thr (us) | line round trip (ns)\n");
   for (int rep = 0; rep < 5; ++rep) {
     const double r1 = compute_rate(1, n), r2 = compute_rate(2, n);
     const double p1 = pipes_rate(1, n / 4), p2 = pipes_rate(2, n / 4);
     const double w1 = walk_rate(1, n / 2), w2 = walk_rate(2, n / 2);
     const double fj = fork_join(2, 20000);
-    std::printf("%3d  %10.4g %10.4g %6.3f | %10.4g %10.4g %6.3f | %10.4g %10.4g %6.3f | %8.2f\n", rep, r1, r2, r2 / r1,
-                p1, p2, p2 / p1, w1, w2, w2 / w1, 1e6 * fj);
+    const double rt = round_trip(200000);
+    std::printf("%3d  %10.4g %10.4g %6.3f | %10.4g %10.4g %6.3f | %10.4g %10.4g %6.3f | %8.2f | %6.0f\n", rep, r1, r2,
+                r2 / r1, p1, p2, p2 / p1, w1, w2, w2 / w1, 1e6 * fj, rt);
   }
 }
