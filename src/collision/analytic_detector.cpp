@@ -424,8 +424,7 @@ class AnalyticDetector final : public CollisionDetector {
         std::uint32_t nh = 0;
         for (std::uint32_t k = k0; k < ke; ++k) {
           const Packed& Q = packed_[pair_q_[k]];
-          const double dx = P.x.x() - Q.x.x(), dy = P.x.y() - Q.x.y(), dz = P.x.z() - Q.x.z();
-          const double d2 = dx * dx + dy * dy + dz * dz, rr = P.r + Q.r;
+          const double d2 = (P.x - Q.x).squaredNorm(), rr = P.r + Q.r;  // touch's own test, the same bits
           hit[nh] = k;
           nh += (d2 < rr * rr) & (d2 != 0);
         }
