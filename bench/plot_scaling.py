@@ -1,5 +1,5 @@
 # The scaling model of docs/scaling.md as a figure: /usr/bin/python3 bench/plot_scaling.py [OUT.png]
-# Its inputs are the fit's (docs/scaling.md, Inputs, 2026-12-25): one thread at 100,000 balls,
+# Its inputs are the fit's (docs/scaling.md, Inputs, 2026-12-25, fe5a2d0): one thread at 100,000 balls,
 # the serial fraction's bracket, the measured 2-thread speed-ups, the node's bandwidth ceiling.
 import matplotlib
 matplotlib.use("Agg")
@@ -7,10 +7,12 @@ import matplotlib.pyplot as plt
 import numpy as np
 import sys
 
-R1 = 2.89e6                        # particle-steps/s, one thread, 100,000 balls
-FITS = [(0.13, "-o", "f = 0.13 (profile)"), (0.20, "--s", "f = 0.20 (two-point fit, 20,000 balls)")]
-MEASURED = {"5,000 balls": [1.33, 1.35, 1.29], "20,000 balls": [1.70, 1.67, 1.63]}  # S2, three runs each
-CEILING = 300e9 / 3.4e3            # B_node / b: 300 GB/s over 3.4 kB per particle-step
+R1 = 3.48e6                        # particle-steps/s, one thread, 100,000 balls
+FITS = [(0.16, "-o", "f = 0.16 (two-point fit, 5,000 balls)"), (0.23, "--s", "f = 0.23 (two-point fit, 20,000 balls)")]
+# S2 in the near placement (the vCPUs sharing a last-level cache) and the far one.
+MEASURED = {"5,000 balls, near": [1.72], "20,000 balls, near": [1.62],
+            "5,000 balls, far": [1.27], "20,000 balls, far": [1.42]}
+CEILING = 300e9 / 3.44e3           # B_node / b: 300 GB/s over 3.44 kB per particle-step
 
 p = np.array([1, 2, 4, 8, 16, 32, 64])
 fig, ax = plt.subplots(1, 2, figsize=(10, 4))
@@ -19,7 +21,7 @@ for f, style, lab in FITS:
     ax[0].plot(p, S, style, label=lab)
     ax[1].plot(p, np.minimum(R1 * S, CEILING), style, label=lab)
 ax[0].plot(p, p, ":", color="grey", label="linear")
-for (name, s2), mark in zip(MEASURED.items(), ["k^", "kv"]):
+for (name, s2), mark in zip(MEASURED.items(), ["k^", "kv", "r^", "rv"]):
     ax[0].plot([2] * len(s2), s2, mark, label="measured, " + name)
 ax[1].axhline(CEILING, color="orange", lw=3, alpha=0.5, label="bandwidth ceiling B/b (2-socket node)")
 for a in ax:
