@@ -183,7 +183,7 @@ class AnalyticDetector final : public CollisionDetector {
       });
     if (!built_ || std::find(moved_.begin(), moved_.end(), 1) != moved_.end()) rebuild();
     for_blocks(order_.size(), kBodiesPerBlock, threads_, [&](std::size_t, std::size_t k0, std::size_t k1) {
-      for (std::size_t k = k0; k < k1; ++k) packed_[k].x = x_[order_[k]];
+      for (std::size_t k = k0; k < k1; ++k) packed_[k].x = x[order_[k]];
     });
   }
 

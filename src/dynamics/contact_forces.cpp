@@ -234,16 +234,11 @@ void index_contacts(const MillState& s, Workspace& ws) {
   next.start.assign(n + 1, 0);
   for (const Contact& c : s.contacts) ++next.start[c.a + 1];
   for (std::size_t i = 0; i < n; ++i) next.start[i + 1] += next.start[i];
-  next.entries.resize(nc);
-  next.partner.resize(nc);
-  next.at.resize(nc);
-  next.taken.assign(nc, 0);
+  next.resize_slots(nc);
   ws.slot_fill.assign(next.start.begin(), next.start.end() - 1);
   for (std::size_t ci = 0; ci < nc; ++ci) {
     const Contact& c = s.contacts[ci];
-    const int e = ws.slot_fill[c.a]++;
-    next.partner[e] = c.b;
-    next.at[e] = static_cast<int>(ci);
+    next.set_slot(ws.slot_fill[c.a]++, static_cast<int>(ci), c.b);
   }
 }
 
@@ -255,10 +250,7 @@ void index_contacts_by_body(const MillState& s, Workspace& ws, int threads) {
   const std::size_t n = ws.hot.size(), nc = s.contacts.size();
   HistoryTable& next = ws.next_history;
   next.start.resize(n + 1);
-  next.entries.resize(nc);
-  next.partner.resize(nc);
-  next.at.resize(nc);
-  next.taken.assign(nc, 0);
+  next.resize_slots(nc);
   ws.by_body_start.resize(n + 1);
 #pragma omp parallel num_threads(threads)
   {
@@ -297,9 +289,7 @@ void index_contacts_by_body(const MillState& s, Workspace& ws, int threads) {
     }
     for (std::size_t ci = c0; ci < c1; ++ci) {
       const Contact& c = s.contacts[ci];
-      const int e = ca[c.a]++;
-      next.partner[e] = c.b;
-      next.at[e] = static_cast<int>(ci);
+      next.set_slot(ca[c.a]++, static_cast<int>(ci), c.b);
       ws.by_body[cb[c.a]++] = static_cast<int>(ci);
       if (c.b >= 0) ws.by_body[cb[c.b]++] = -1 - static_cast<int>(ci);  // negative: as b
     }
@@ -358,11 +348,12 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
   // straight onto the bodies, and storing them would be 80 bytes a contact written for nothing.
   if (gathered || ws.keep_loads) ws.load.resize(nc);
   if (gathered) {
-    for_blocks(nc, kContactsPerBlock, m.threads,
-                       [&](std::size_t k, std::size_t c0, std::size_t c1) {
-                         evaluate_range(m, s, ws, c0, c1, ws.block_sums[k],
-                                        [&](std::size_t ci, const Workspace::ContactLoad& l) { ws.load[ci] = l; });
-                       });
+    // Blocks go to threads by count (by the first contact's body a, the lower index of
+    // its pair, the first thread got three quarters of the pair blocks).
+    for_blocks(nc, kContactsPerBlock, m.threads, [&](std::size_t k, std::size_t c0, std::size_t c1) {
+      evaluate_range(m, s, ws, c0, c1, ws.block_sums[k],
+                     [&](std::size_t ci, const Workspace::ContactLoad& l) { ws.load[ci] = l; });
+    });
   } else {
     std::fill(ws.force.begin(), ws.force.end(), Vec3::Zero());
     std::fill(ws.moment.begin(), ws.moment.end(), Vec3::Zero());

@@ -50,6 +50,18 @@ struct HistoryTable {
     entries.clear();
     taken.clear();
   }
+  // The force stage's writing of the next table: nc contacts' entries, slots and flags;
+  // slot e names contact ci (of partner b).
+  void resize_slots(std::size_t nc) {
+    entries.resize(nc);
+    partner.resize(nc);
+    at.resize(nc);
+    taken.assign(nc, 0);
+  }
+  void set_slot(int e, int ci, int b) {
+    partner[static_cast<std::size_t>(e)] = b;
+    at[static_cast<std::size_t>(e)] = ci;
+  }
   HistoryEntry& entry(std::size_t slot) { return entries[static_cast<std::size_t>(at[slot])]; }
   const HistoryEntry& entry(std::size_t slot) const { return entries[static_cast<std::size_t>(at[slot])]; }
   // Body i's entries, in slot order (for tests and tools).
