@@ -45,7 +45,6 @@ TEST(HistoryTable, EachContactHasOneSlotUnderItsBodyAInContactOrder) {
       EXPECT_GT(ci, last) << "body " << a << "'s slots out of contact order";
       last = ci;
       EXPECT_EQ(t.partner[e], c.b);
-      EXPECT_EQ(t.entry(e).b, c.b);
       EXPECT_EQ(t.entry(e).normal, c.normal) << "the entry is its own contact's";
       mesh += c.b < 0;
     }
@@ -64,7 +63,6 @@ TEST(HistoryTable, ThreadsGiveTheSlotsOneThreadGives) {
     ASSERT_EQ(one.history.entries.size(), other->history.entries.size());
     for (std::size_t ci = 0; ci < one.history.entries.size(); ++ci) {  // field by field: an entry has padding
       const HistoryEntry &x = one.history.entries[ci], &y = other->history.entries[ci];
-      ASSERT_EQ(x.b, y.b);
       ASSERT_EQ(x.normal, y.normal);
       ASSERT_EQ(x.h.xi, y.h.xi);
       ASSERT_EQ(x.h.mr, y.h.mr);

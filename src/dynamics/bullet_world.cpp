@@ -127,7 +127,10 @@ void update_balls(btCollisionObject* const* bodies, const std::size_t* idx, int 
   // Lanes past n repeat lane 0: every lane then computes ordinary numbers.
   for (int l = 0; l < W; ++l) {
     const std::size_t i = idx[l < n ? l : 0];
-    if (l < n && (s.x[i] != io.last_x[i] || s.q[i].coeffs() != io.last_q[i].coeffs())) {
+    // The attitude the last tick wrote is its basis' quaternion (orn0, read below anyway):
+    // a ball keeps no copy of its last attitude or velocities (32 + 48 bytes a tick
+    // written for nothing; its velocities are the state's, which it reads and writes).
+    if (l < n && (s.x[i] != io.last_x[i] || s.q[i].coeffs() != from_bt(io.orn0[i]).coeffs())) {
       // Posed from outside (the first tick, a test, a start file): Bullet sets the pose
       // and its world inertia, and the packed copy takes both from it.
       btRigidBody& b = *static_cast<btRigidBody*>(bodies[i]);
@@ -179,9 +182,6 @@ void update_balls(btCollisionObject* const* bodies, const std::size_t* idx, int 
     s.v[i] = Vec3(L.vx[l], L.vy[l], L.vz[l]);
     s.w[i] = Vec3(L.wx[l], L.wy[l], L.wz[l]);
     io.last_x[i] = s.x[i];
-    io.last_v[i] = s.v[i];
-    io.last_q[i] = s.q[i];
-    io.last_w[i] = s.w[i];
   }
 }
 
@@ -454,15 +454,17 @@ void BulletWorld::tick(const MillModel& m, MillState& s, PreTick pre_tick, void*
 
 // The packed balls' btRigidBodies take the pose and velocities the packed update
 // holds (their world inertia is already the one it uses): what Bullet's own per-body
-// path would have left in them.
+// path would have left in them. A packed ball's velocities live in the state alone
+// (the update reads them from it and writes them to it), so they come from there.
 void BulletWorld::Impl::sync_mirror() {
   if (!io.mirror_stale) return;
+  const MillState& s = *io.state;
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     if (!io.packed[i]) continue;
     btRigidBody& b = *bodies[i];
     b.setWorldTransform(btTransform(btMatrix3x3(io.turn[i]), to_bt(io.last_x[i])));
-    b.setLinearVelocity(to_bt(io.last_v[i]));
-    b.setAngularVelocity(to_bt(io.last_w[i]));
+    b.setLinearVelocity(to_bt(s.v[i]));
+    b.setAngularVelocity(to_bt(s.w[i]));
   }
   io.mirror_stale = false;
 }

@@ -131,7 +131,7 @@ void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, Co
   const Contact& c = s.contacts[ci];
   const Vec3& n = c.normal;
   const Vec3& wa = ws.kin[c.a].w;
-  ws.next_history.entries[ci] = HistoryEntry{c.b, c.normal, h, f.e_t, f.e_r};
+  ws.next_history.entries[ci] = HistoryEntry{c.normal, h, f.e_t, f.e_r};
 
   const Vec3 fn = f.fn * n;
   load.force = fn + f.ft;
@@ -404,7 +404,8 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
       rel.lost_r += e.e_r;
       const double h = (e.e_t + e.e_r) / m.dt;
       ws.power[i] += h;
-      if (e.b >= 0) rel.partner.push_back({e.b, h});
+      const int b = s.history.partner[static_cast<std::size_t>(e_index)];
+      if (b >= 0) rel.partner.push_back({b, h});
     }
   });
   for (const auto& rel : ws.released) {

@@ -20,14 +20,14 @@ struct Contact {
   // contact is written by detection and read by every later stage, so it stays 64 bytes.
 };
 
-// Memory of one contact, kept with body a between steps.
+// Memory of one contact, kept with body a between steps; its partner is its slot's
+// (HistoryTable::partner), the one copy matching scans.
 struct HistoryEntry {
-  int b = 0;
   Vec3 normal = Vec3::Zero();  // last normal: matches mesh contacts across triangles
   ContactHistory h;
   double e_t = 0, e_r = 0;     // J its springs hold: released to the books if no contact takes it
 };
-static_assert(sizeof(HistoryEntry) == 96);
+static_assert(sizeof(HistoryEntry) == 88);
 
 // The contacts' memory grouped by body a, as one compressed table of slots: body i's
 // are slots start[i] .. start[i+1]), each naming its partner and its entry. The force
@@ -35,7 +35,7 @@ static_assert(sizeof(HistoryEntry) == 96);
 // stream), and only the slots' two small indices in body order.
 struct HistoryTable {
   std::vector<int> start;    // bodies + 1 offsets into the slots
-  std::vector<int> partner;  // per slot: its entry's b, which matching scans
+  std::vector<int> partner;  // per slot: its contact's b, which matching scans
   std::vector<int> at;       // per slot: its entry
   std::vector<HistoryEntry> entries;
   // Per slot: set while the next step matches its contacts, one entry to one contact.
