@@ -380,6 +380,7 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
   // spring of its last step that no contact continued lets go of its energy, heating
   // this body here and its partner after the pass.
   ws.released.resize(body_blocks);
+  ws.kick_sums.resize(body_blocks);
   for (auto& r : ws.released) {
     r.lost_t = r.lost_r = 0;
     r.partner.clear();
@@ -388,6 +389,7 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws) {
     Workspace::Released& rel = ws.released[blk];
     if (gathered)
       for (std::size_t i = i0; i < i1; ++i) gather_loads(ws, i);
+    ws.kick_sums[blk] = kick_of_bodies(m, s, ws, i0, i1);  // the block's loads are final
     // The block's entries no contact took, found by a scan of its flags (most are taken),
     // in entry order: body by body, each body's in its order, as a loop over them would.
     const int* start = s.history.start.data();

@@ -13,7 +13,6 @@
 // Planar mode keeps the in-plane force and the z moment only (the constraint's reaction
 // takes the rest): w_z <- w_z + dt M_z / I_zz, kick dt^2/2 M_z^2 / I_zz,
 // I_zz = e_z . I_w e_z, which a turn about z leaves unchanged.
-#include "core/parallel.hpp"
 #include "dynamics/bullet_world.hpp"
 #include "dynamics/stages.hpp"
 
@@ -27,39 +26,42 @@ double spin_energy(const BodyModel& b, const Quat& q, const Vec3& w) {
 
 }  // namespace
 
-void hand_forces_to_bullet(const MillModel& m, const MillState& s, Workspace& ws) {
+// Called by the force stage in its last pass over the bodies, block by block, as each
+// block's loads are final: the loads are then still in cache, and a pass of its own
+// over every body's loads (and a fork of the threads) is saved.
+double kick_of_bodies(const MillModel& m, const MillState& s, Workspace& ws, std::size_t i0, std::size_t i1) {
   const double dt = m.dt;
   const double g2 = m.gravity.squaredNorm();
-  // Partial kick sums per fixed block of bodies, added in block order (core/parallel.hpp).
-  ws.kick_sums.assign(block_count(m.bodies.size(), kBodiesPerBlock), 0.0);
-  for_blocks(m.bodies.size(), kBodiesPerBlock, m.threads, [&](std::size_t blk, std::size_t i0, std::size_t i1) {
-    double kick = 0;
-    for (std::size_t i = i0; i < i1; ++i) {
-      Vec3 f = ws.force[i];
-      const Vec3& torque = ws.moment[i];
-      if (m.planar) f.z() = 0;
-      const double mass = ws.hot[i].mass;  // the packed copy: the 300-byte BodyModel is cold
-      kick += 0.5 * dt * dt * (f.squaredNorm() / mass - mass * g2);
-      if (!m.planar && ws.isotropic[i]) {
-        kick += 0.5 * dt * dt * torque.squaredNorm() / ws.ball_inertia[i];
-        continue;
-      }
-      const BodyModel& b = m.bodies[i];
-      if (m.planar) {
-        const Vec3 ez_p = s.q[i].conjugate() * Vec3::UnitZ();
-        const double izz = ez_p.dot(b.principal.cwiseProduct(ez_p));
-        kick += 0.5 * dt * dt * torque.z() * torque.z() / izz;
-        continue;
-      }
-      const Vec3 mb = s.q[i].conjugate() * torque;  // principal frame
-      kick += 0.5 * dt * dt * mb.dot(mb.cwiseQuotient(b.principal));
-      // The spin energy right after the torque's kick, against which book_free_rotation()
-      // measures what the free rotation itself changed.
-      const Vec3 wp = s.q[i].conjugate() * s.w[i] + dt * mb.cwiseQuotient(b.principal);
-      ws.spin_after_kick[i] = 0.5 * wp.dot(b.principal.cwiseProduct(wp));
+  double kick = 0;
+  for (std::size_t i = i0; i < i1; ++i) {
+    Vec3 f = ws.force[i];
+    const Vec3& torque = ws.moment[i];
+    if (m.planar) f.z() = 0;
+    const double mass = ws.hot[i].mass;  // the packed copy: the 300-byte BodyModel is cold
+    kick += 0.5 * dt * dt * (f.squaredNorm() / mass - mass * g2);
+    if (!m.planar && ws.isotropic[i]) {
+      kick += 0.5 * dt * dt * torque.squaredNorm() / ws.ball_inertia[i];
+      continue;
     }
-    ws.kick_sums[blk] = kick;
-  });
+    const BodyModel& b = m.bodies[i];
+    if (m.planar) {
+      const Vec3 ez_p = s.q[i].conjugate() * Vec3::UnitZ();
+      const double izz = ez_p.dot(b.principal.cwiseProduct(ez_p));
+      kick += 0.5 * dt * dt * torque.z() * torque.z() / izz;
+      continue;
+    }
+    const Vec3 mb = s.q[i].conjugate() * torque;  // principal frame
+    kick += 0.5 * dt * dt * mb.dot(mb.cwiseQuotient(b.principal));
+    // The spin energy right after the torque's kick, against which book_free_rotation()
+    // measures what the free rotation itself changed.
+    const Vec3 wp = s.q[i].conjugate() * s.w[i] + dt * mb.cwiseQuotient(b.principal);
+    ws.spin_after_kick[i] = 0.5 * wp.dot(b.principal.cwiseProduct(wp));
+  }
+  return kick;
+}
+
+void hand_forces_to_bullet(const MillModel&, const MillState&, Workspace& ws) {
+  // The blocks' partial sums (kick_of_bodies), added in block order (core/parallel.hpp).
   double kick = 0;
   for (double k : ws.kick_sums) kick += k;
   ws.books.kick = kick;

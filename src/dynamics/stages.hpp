@@ -9,6 +9,9 @@ void compute_contact_forces(const MillModel& m, MillState& s, Workspace& ws); //
 void match_history(const MillModel& m, MillState& s, Workspace& ws);          // history_match.cpp (called by the force stage)
 double history_window_cos(const MillModel& m);                                // history_match.cpp
 void hand_forces_to_bullet(const MillModel& m, const MillState& s, Workspace& ws);  // integrator.cpp
+// The integrator's kick term of bodies [i0, i1) once their loads are final (the force
+// stage calls it block by block); hand_forces_to_bullet books the blocks' sum.
+double kick_of_bodies(const MillModel& m, const MillState& s, Workspace& ws, std::size_t i0, std::size_t i1);  // integrator.cpp
 void book_free_rotation(const MillModel& m, const MillState& s, Workspace& ws);     // integrator.cpp
 void account_energy(const MillModel& m, MillState& s, Workspace& ws);         // energy_books.cpp
 
