@@ -165,22 +165,23 @@ class AnalyticDetector final : public CollisionDetector {
     const Vec3* const x = x_;
     Vec3* const xm = xm_.data();
     const Rot rot = rot_;
-    for_blocks(prim_.size(), kBodiesPerBlock, threads_, [&](std::size_t, std::size_t i0, std::size_t i1) {
+    const double lim = 0.25 * skin_ * skin_;
+    moved_.assign(block_count(prim_.size(), kBodiesPerBlock), 0);
+    const bool built = built_;
+    for_blocks(prim_.size(), kBodiesPerBlock, threads_, [&](std::size_t k, std::size_t i0, std::size_t i1) {
       for (std::size_t i = i0; i < i1; ++i) xm[i] = rot.to_mill(x[i]);
       if (has_cylinders_)
         for (std::size_t i = i0; i < i1; ++i)
           if (prim_[i].cylinder) prim_[i].axis = s.q[i] * axis_p_[i];
-    });
-    const double lim = 0.25 * skin_ * skin_;
-    moved_.assign(block_count(prim_.size(), kBodiesPerBlock), 0);
-    if (built_)
-      for_blocks(prim_.size(), kBodiesPerBlock, threads_, [&](std::size_t k, std::size_t i0, std::size_t i1) {
+      // The block's staleness while its positions are in cache, in the same fork of the
+      // threads; a loop of its own, as one loop with the one above does not vectorise.
+      if (built)
         for (std::size_t i = i0; i < i1; ++i)
           if (!((x[i] - x_built_[i]).squaredNorm() <= lim) || !((xm[i] - xm_built_[i]).squaredNorm() <= lim)) {
             moved_[k] = 1;
             return;
           }
-      });
+    });
     if (!built_ || std::find(moved_.begin(), moved_.end(), 1) != moved_.end()) rebuild();
     for_blocks(order_.size(), kBodiesPerBlock, threads_, [&](std::size_t, std::size_t k0, std::size_t k1) {
       for (std::size_t k = k0; k < k1; ++k) packed_[k].x = x[order_[k]];

@@ -22,7 +22,7 @@ struct TickIo {
   const Vec3* force = nullptr;   // N, world, per body
   const Vec3* moment = nullptr;  // N m, world, per body
   MillState* state = nullptr;
-  std::vector<btVector3> weight;  // N, mass times gravity, per body
+  btVector3 gravity;               // m/s^2: a body's weight is mass() * gravity, as Bullet's applyGravity forms it
   std::vector<Vec3> principal;    // kg m^2, per body
   std::vector<char> split;        // per body: asymmetric, turned by the splitting
   std::vector<char> isotropic;    // per body: equal principal moments (a ball)
@@ -35,12 +35,26 @@ struct TickIo {
   std::vector<Quat> last_q;
 
   // The balls' packed copy of the btRigidBody fields a tick reads (BallUpdate).
-  std::vector<char> packed;              // per body: updated from the packed copy
-  std::vector<btQuaternion> turn;        // the attitude m_worldTransform's basis is made from
-  std::vector<btQuaternion> orn0;        // that basis as a quaternion (getRotation)
-  std::vector<btMatrix3x3> inv_inertia;  // m_invInertiaTensorWorld
-  std::vector<btScalar> inv_mass;        // m_inverseMass
-  bool mirror_stale = false;             // the btRigidBodies lag the packed copy
+  std::vector<char> packed;          // per body: updated from the packed copy
+  std::vector<btQuaternion> turn;    // the attitude m_worldTransform's basis is made from
+  std::vector<btQuaternion> orn0;    // that basis as a quaternion (getRotation)
+  // What a tick reads of a body and does not change, in one 88-byte record: a
+  // btMatrix3x3 is 96 bytes (each row padded to four), and a weight kept as a
+  // btVector3 another 32, against the 8 of its mass.
+  struct Constants {
+    double inv_inertia[9];  // m_invInertiaTensorWorld, row by row (a ball's: set with its pose)
+    btScalar inv_mass;      // m_inverseMass
+    double mass;            // kg
+  };
+  std::vector<Constants> constants;
+  bool mirror_stale = false;  // the btRigidBodies lag the packed copy
+
+  // mass g, component by component: the products Eigen's b.mass * gravity forms.
+  btVector3 weight(std::size_t i) const { return constants[i].mass * gravity; }
+  void set_inv_inertia(std::size_t i, const btMatrix3x3& M) {
+    double* d = constants[i].inv_inertia;
+    for (int r = 0; r < 3; ++r) d[3 * r] = M[r].x(), d[3 * r + 1] = M[r].y(), d[3 * r + 2] = M[r].z();
+  }
 
   // Body i takes the state's pose and velocities if they are not the ones it wrote.
   void take_changes(btRigidBody& b, std::size_t i) const {
@@ -136,20 +150,21 @@ void update_balls(btCollisionObject* const* bodies, const std::size_t* idx, int 
       btRigidBody& b = *static_cast<btRigidBody*>(bodies[i]);
       b.setCenterOfMassTransform(btTransform(to_bt(s.q[i]), to_bt(s.x[i])));
       b.getWorldTransform().getBasis().getRotation(io.orn0[i]);
-      io.inv_inertia[i] = b.getInvInertiaTensorWorld();
+      io.set_inv_inertia(i, b.getInvInertiaTensorWorld());
     }
-    const btVector3 force = btVector3(0, 0, 0) + (to_bt(io.force[i]) + io.weight[i]);
+    const TickIo::Constants& c = io.constants[i];
+    const btVector3 force = btVector3(0, 0, 0) + (to_bt(io.force[i]) + io.weight(i));
     const btVector3 torque = btVector3(0, 0, 0) + to_bt(io.moment[i]);
     L.fx[l] = force.x(), L.fy[l] = force.y(), L.fz[l] = force.z();
     L.tx[l] = torque.x(), L.ty[l] = torque.y(), L.tz[l] = torque.z();
     L.vx[l] = s.v[i].x(), L.vy[l] = s.v[i].y(), L.vz[l] = s.v[i].z();
     L.wx[l] = s.w[i].x(), L.wy[l] = s.w[i].y(), L.wz[l] = s.w[i].z();
     L.px[l] = s.x[i].x(), L.py[l] = s.x[i].y(), L.pz[l] = s.x[i].z();
-    L.im[l] = io.inv_mass[i];
-    const btMatrix3x3& M = io.inv_inertia[i];
-    L.i00[l] = M[0].x(), L.i01[l] = M[0].y(), L.i02[l] = M[0].z();
-    L.i10[l] = M[1].x(), L.i11[l] = M[1].y(), L.i12[l] = M[1].z();
-    L.i20[l] = M[2].x(), L.i21[l] = M[2].y(), L.i22[l] = M[2].z();
+    L.im[l] = c.inv_mass;
+    const double* M = c.inv_inertia;
+    L.i00[l] = M[0], L.i01[l] = M[1], L.i02[l] = M[2];
+    L.i10[l] = M[3], L.i11[l] = M[4], L.i12[l] = M[5];
+    L.i20[l] = M[6], L.i21[l] = M[7], L.i22[l] = M[8];
     const btQuaternion& o = io.orn0[i];
     L.ox[l] = o.x(), L.oy[l] = o.y(), L.oz[l] = o.z(), L.ow[l] = o.w();
   }
@@ -224,7 +239,7 @@ class BodyUpdate final : public btConstraintSolver {
   void update_velocity(btRigidBody& b, std::size_t i, btScalar dt) const {
     io->take_changes(b, i);
     b.clearForces();
-    b.applyCentralForce(to_bt(io->force[i]) + io->weight[i]);
+    b.applyCentralForce(to_bt(io->force[i]) + io->weight(i));
     b.applyTorque(io->planar ? planar_torque(b, io->principal[i], io->moment[i].z()) : to_bt(io->moment[i]));
     if (b.getFlags() & BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY) {
       const btVector3 gyro = b.computeGyroscopicImpulseImplicit_Body(dt);
@@ -256,6 +271,14 @@ class MillDynamicsWorld final : public btDiscreteDynamicsWorld {
   // stock passes would walk every 1.3 kB body twice a tick to find that out.
   void synchronizeMotionStates() override {}
   std::vector<btRigidBody*> kinematic;  // the mill parts
+
+  // Every object out of the world, the last first. removeRigidBody finds a body in the
+  // list of non-static bodies by a linear search from the front: one by one, a charge
+  // takes O(N^2) (0.7 s at 100,000 balls). Emptied first, the list has nothing to search.
+  void remove_all() {
+    m_nonStaticRigidBodies.clear();
+    for (int k = getNumCollisionObjects() - 1; k >= 0; --k) removeCollisionObject(m_collisionObjects[k]);
+  }
 
  protected:
   void predictUnconstraintMotion(btScalar) override {}  // only feeds CCD and predictive contacts
@@ -402,8 +425,8 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>(m.dr
     w.io.split.push_back(gyroscopic && !bullet_gyro);
     w.io.isotropic.push_back(b.isotropic());
     w.io.principal.push_back(b.principal);
-    w.io.weight.push_back(to_bt(Vec3(b.mass * m.gravity)));
   }
+  w.io.gravity = to_bt(m.gravity);
   w.io.planar = m.planar;
   w.io.threads = m.threads;
   // Balls take the packed update unless the scene asks for Bullet's own per-body calls;
@@ -411,11 +434,10 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>(m.dr
   for (std::size_t i = 0; i < m.bodies.size(); ++i) {
     const btRigidBody& b = *w.bodies[i];
     w.io.packed.push_back(m.ball_update == BallUpdate::Packed && w.io.isotropic[i] && !m.planar);
-    w.io.inv_mass.push_back(b.getInvMass());
+    w.io.constants.push_back({{}, b.getInvMass(), m.bodies[i].mass});
   }
   w.io.turn.resize(m.bodies.size());
   w.io.orn0.resize(m.bodies.size());
-  w.io.inv_inertia.resize(m.bodies.size());
   const double nan = std::numeric_limits<double>::quiet_NaN();
   w.io.last_x.assign(m.bodies.size(), Vec3::Constant(nan));
   w.io.last_v = w.io.last_w = w.io.last_x;
@@ -433,10 +455,8 @@ BulletWorld::BulletWorld(const MillModel& m) : impl_(std::make_unique<Impl>(m.dr
   }
 }
 
-BulletWorld::~BulletWorld() {
-  for (std::size_t i = 0; i < impl_->bodies.size(); ++i) impl_->world.removeRigidBody(impl_->bodies[i]);
-  for (auto& p : impl_->parts) impl_->world.removeRigidBody(p.get());
-}
+// The bodies and parts go before the world that holds them (the members' order).
+BulletWorld::~BulletWorld() { impl_->world.remove_all(); }
 
 void BulletWorld::tick(const MillModel& m, MillState& s, PreTick pre_tick, void* user) {
   Impl& w = *impl_;
