@@ -30,7 +30,8 @@ struct TickIo {
   int threads = 1;
   // The state as the last tick wrote it: a tick hands Bullet only the bodies whose
   // state someone else changed since (a test, a start file), so a plain run never
-  // round-trips an attitude through a quaternion.
+  // round-trips an attitude through a quaternion. A packed ball keeps only last_x (its
+  // attitude is told by orn0, its velocities live in the state: update_balls).
   std::vector<Vec3> last_x, last_v, last_w;
   std::vector<Quat> last_q;
 
