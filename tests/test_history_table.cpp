@@ -61,7 +61,7 @@ TEST(HistoryTable, ThreadsGiveTheSlotsOneThreadGives) {
     EXPECT_EQ(one.history.partner, other->history.partner);
     EXPECT_EQ(one.history.at, other->history.at);
     ASSERT_EQ(one.history.entries.size(), other->history.entries.size());
-    for (std::size_t ci = 0; ci < one.history.entries.size(); ++ci) {  // field by field: an entry has padding
+    for (std::size_t ci = 0; ci < one.history.entries.size(); ++ci) {  // field by field, each by its meaning
       const HistoryEntry &x = one.history.entries[ci], &y = other->history.entries[ci];
       ASSERT_EQ(x.normal, y.normal);
       ASSERT_EQ(x.h.xi, y.h.xi);

@@ -22,7 +22,7 @@ struct TickIo {
   const Vec3* force = nullptr;   // N, world, per body
   const Vec3* moment = nullptr;  // N m, world, per body
   MillState* state = nullptr;
-  btVector3 gravity;               // m/s^2: a body's weight is mass() * gravity, as Bullet's applyGravity forms it
+  btVector3 gravity;              // m/s^2: a body's weight is weight(i), its mass times this
   std::vector<Vec3> principal;    // kg m^2, per body
   std::vector<char> split;        // per body: asymmetric, turned by the splitting
   std::vector<char> isotropic;    // per body: equal principal moments (a ball)
@@ -275,7 +275,7 @@ class MillDynamicsWorld final : public btDiscreteDynamicsWorld {
 
   // Every object out of the world, the last first. removeRigidBody finds a body in the
   // list of non-static bodies by a linear search from the front: one by one, a charge
-  // takes O(N^2) (0.7 s at 100,000 balls). Emptied first, the list has nothing to search.
+  // takes O(N^2) (1.1 s at 100,000 balls). Emptied first, the list has nothing to search.
   void remove_all() {
     m_nonStaticRigidBodies.clear();
     for (int k = getNumCollisionObjects() - 1; k >= 0; --k) removeCollisionObject(m_collisionObjects[k]);
