@@ -45,7 +45,8 @@ TEST(HistoryTable, EachContactHasOneSlotUnderItsBodyAInContactOrder) {
       EXPECT_GT(ci, last) << "body " << a << "'s slots out of contact order";
       last = ci;
       EXPECT_EQ(t.partner[e], c.b);
-      EXPECT_EQ(t.entry(e).normal, c.normal) << "the entry is its own contact's";
+      if (c.b < 0) EXPECT_EQ(t.normal(e), c.normal) << "the entry is its own contact's";
+      EXPECT_EQ(&t.entry(e), &t.entries[ci]) << "the slot names its contact's entry";
       mesh += c.b < 0;
     }
   }
@@ -63,12 +64,13 @@ TEST(HistoryTable, ThreadsGiveTheSlotsOneThreadGives) {
     ASSERT_EQ(one.history.entries.size(), other->history.entries.size());
     for (std::size_t ci = 0; ci < one.history.entries.size(); ++ci) {  // field by field, each by its meaning
       const HistoryEntry &x = one.history.entries[ci], &y = other->history.entries[ci];
-      ASSERT_EQ(x.normal, y.normal);
       ASSERT_EQ(x.h.xi, y.h.xi);
       ASSERT_EQ(x.h.mr, y.h.mr);
       ASSERT_EQ(x.e_t, y.e_t);
       ASSERT_EQ(x.e_r, y.e_r);
     }
+    for (std::size_t e = 0; e < one.history.partner.size(); ++e)  // the normals kept: the mesh contacts'
+      if (one.history.partner[e] < 0) ASSERT_EQ(one.history.normal(e), other->history.normal(e)) << "slot " << e;
   }
 }
 

@@ -131,7 +131,8 @@ void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, Co
   const Contact& c = s.contacts[ci];
   const Vec3& n = c.normal;
   const Vec3& wa = ws.kin[c.a].w;
-  ws.next_history.entries[ci] = HistoryEntry{c.normal, h, f.e_t, f.e_r};
+  ws.next_history.entries[ci] = HistoryEntry{h, f.e_t, f.e_r};
+  if (c.b < 0) ws.next_history.normals[ci] = c.normal;
 
   const Vec3 fn = f.fn * n;
   load.force = fn + f.ft;

@@ -64,7 +64,7 @@ void match_history(const MillModel& m, MillState& s, Workspace& ws) {
         const Contact& c = s.contacts[ci];
         for (int ei = e0; ei < e1; ++ei) {
           if (s.history.partner[ei] != c.b) continue;
-          const double d = s.history.entry(ei).normal.dot(c.normal);
+          const double d = s.history.normal(ei).dot(c.normal);
           if (d >= window) cands.push_back({d, static_cast<int>(ci), ei});
         }
       }

@@ -21,13 +21,13 @@ struct Contact {
 };
 
 // Memory of one contact, kept with body a between steps; its partner is its slot's
-// (HistoryTable::partner), the one copy matching scans.
-struct HistoryEntry {
-  Vec3 normal = Vec3::Zero();  // last normal: matches mesh contacts across triangles
+// (HistoryTable::partner), the one copy matching scans. One cache line: the table is
+// read and written once a step, and past the cache every line costs a trip to memory.
+struct alignas(64) HistoryEntry {
   ContactHistory h;
-  double e_t = 0, e_r = 0;     // J its springs hold: released to the books if no contact takes it
+  double e_t = 0, e_r = 0;  // J its springs hold: released to the books if no contact takes it
 };
-static_assert(sizeof(HistoryEntry) == 88);
+static_assert(sizeof(HistoryEntry) == 64);
 
 // The contacts' memory grouped by body a, as one compressed table of slots: body i's
 // are slots start[i] .. start[i+1]), each naming its partner and its entry. The force
@@ -38,6 +38,10 @@ struct HistoryTable {
   std::vector<int> partner;  // per slot: its contact's b, which matching scans
   std::vector<int> at;       // per slot: its entry
   std::vector<HistoryEntry> entries;
+  // Per entry: its contact's normal, written for mesh contacts only, which match across
+  // triangles by it (a body pair's partner says which it is). Kept apart, so the many
+  // pair contacts read and write no normal.
+  std::vector<Vec3> normals;
   // Per slot: set while the next step matches its contacts, one entry to one contact.
   // Kept apart, so that matching leaves the entries' lines clean (nothing to write back
   // of a table that is read once) and the pass over the springs no contact took reads
@@ -48,12 +52,14 @@ struct HistoryTable {
     partner.clear();
     at.clear();
     entries.clear();
+    normals.clear();
     taken.clear();
   }
   // The force stage's writing of the next table: nc contacts' entries, slots and flags;
   // slot e names contact ci (of partner b).
   void resize_slots(std::size_t nc) {
     entries.resize(nc);
+    normals.resize(nc);
     partner.resize(nc);
     at.resize(nc);
     taken.assign(nc, 0);
@@ -64,6 +70,8 @@ struct HistoryTable {
   }
   HistoryEntry& entry(std::size_t slot) { return entries[static_cast<std::size_t>(at[slot])]; }
   const HistoryEntry& entry(std::size_t slot) const { return entries[static_cast<std::size_t>(at[slot])]; }
+  // A mesh contact's slot only: its last normal.
+  const Vec3& normal(std::size_t slot) const { return normals[static_cast<std::size_t>(at[slot])]; }
   // Body i's entries, in slot order (for tests and tools).
   std::vector<HistoryEntry> of(std::size_t i) const {
     std::vector<HistoryEntry> out;
