@@ -72,9 +72,9 @@ TEST_P(CreaseHistory, TheNewContactStartsWithoutItsNeighboursSpring) {
   // Facet A's spring has had loading + 1 steps of v_z dt, facet B's one.
   double xi_a = 0, xi_b = 0;
   const HistoryTable& t = c.s.history;
-  for (int e = t.start[0]; e < t.start[1]; ++e) {
-    if (t.normal(static_cast<std::size_t>(e)).x() < 0) xi_a = t.entry(static_cast<std::size_t>(e)).h.xi.norm();
-    else xi_b = t.entry(static_cast<std::size_t>(e)).h.xi.norm();
+  for (std::size_t e = t.start[0]; e < static_cast<std::size_t>(t.start[1]); ++e) {
+    if (t.normal(e).x() < 0) xi_a = t.entry(e).h.xi.norm();
+    else xi_b = t.entry(e).h.xi.norm();
   }
   EXPECT_NEAR(xi_a, (loading + 1) * c.vz * dt, 1e-12);
   EXPECT_NEAR(xi_b, c.vz * dt, 1e-12);

@@ -132,7 +132,6 @@ void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, Co
   const Vec3& n = c.normal;
   const Vec3& wa = ws.kin[c.a].w;
   ws.next_history.entries[ci] = HistoryEntry{h, f.e_t, f.e_r};
-  if (c.b < 0) ws.next_history.normals[ci] = c.normal;
 
   const Vec3 fn = f.fn * n;
   load.force = fn + f.ft;
@@ -144,7 +143,8 @@ void prepare(const MillModel& m, MillState& s, Workspace& ws, std::size_t ci, Co
   load.heat = f.heat(m.dt) + d_torque;
   const Vec3 mn_b = -rb.cross(fn);
   load.moment_b = mn_b + f.mb_t - f.m_roll;
-  if (c.b < 0) {
+  if (c.b < 0) {  // a mesh contact: its normal kept for matching, its loads on the mill
+    ws.next_history.normals[ci] = c.normal;
     sum.mill_moment += load.moment_b;
     Workspace::PartLoad& part = sum.parts[-1 - c.b];
     part.force -= load.force;
